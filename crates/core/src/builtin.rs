@@ -1,0 +1,450 @@
+//! The built-in scenes, by name.
+
+use crate::camera::CameraDesc;
+use crate::color::Rgb;
+use crate::light::Environment;
+use crate::material::{Material, Texture};
+use crate::mesh::{transform_shape, unit_cube_faces};
+use crate::scene::{Emission, RenderDefaults, Scene, SceneBuilder};
+use crate::shape::Shape;
+use crate::sky::{Sky, SkyParams};
+use glam::{Affine3A, Quat, Vec3};
+
+/// Built-in scene names with a one-line description, in the order `pt scenes` lists them.
+pub const SCENES: &[(&str, &str)] = &[
+    (
+        "cornell",
+        "Mitsuba 3's cornell_box(): two boxes, one area light; the benchmark scene",
+    ),
+    (
+        "furnace",
+        "diffuse sphere (albedo 0.8) under a constant environment of radiance 1: 0.8 on the sphere, 1 elsewhere",
+    ),
+    (
+        "furnace-closed",
+        "camera inside a closed emitting diffuse sphere (albedo 0.5, Le 1): sum of 0.5^k for k <= depth",
+    ),
+    (
+        "plane-light",
+        "diffuse floor under a small square light: closed-form irradiance below the light's centre",
+    ),
+    (
+        "whitted",
+        "after Whitted 1980: glass and mirror spheres over a checkerboard, a point light, sky background",
+    ),
+    (
+        "env-sun",
+        "diffuse and glossy objects under a procedural sky with a sun: peaked environment lighting",
+    ),
+    (
+        "glossy-lights",
+        "Veach's MIS scene: four glossy plates of increasing roughness, four sphere lights of increasing size",
+    ),
+];
+
+/// The built-in scene `name`, or `None` if there is none of that name.
+pub fn load(name: &str) -> Option<Scene> {
+    Some(match name {
+        "cornell" => cornell(),
+        "furnace" => furnace(),
+        "furnace-closed" => furnace_closed(0.5, 1.0),
+        "plane-light" => plane_light(),
+        "whitted" => whitted(),
+        "env-sun" => env_sun(),
+        "glossy-lights" => glossy_lights(),
+        _ => return None,
+    })
+}
+
+fn look_at(from: [f32; 3], to: [f32; 3], fov_deg: f32) -> CameraDesc {
+    CameraDesc {
+        from: Vec3::from(from),
+        to: Vec3::from(to),
+        up: Vec3::Y,
+        fov_deg,
+        lens_radius: 0.0,
+        focus_distance: 1.0,
+    }
+}
+
+fn rect(p0: [f32; 3], e1: [f32; 3], e2: [f32; 3]) -> Shape {
+    Shape::Parallelogram {
+        p0: Vec3::from(p0),
+        e1: Vec3::from(e1),
+        e2: Vec3::from(e2),
+    }
+}
+
+/// Adds the cube `[-1, 1]^3` mapped by `t`.
+fn add_box(b: &mut SceneBuilder, t: Affine3A, material: crate::scene::MaterialId) {
+    for face in unit_cube_faces() {
+        let shape = transform_shape(&face, &t).expect("built-in box transforms are regular");
+        b.shape(shape, material, None);
+    }
+}
+
+/// Mitsuba 3's `cornell_box()`: walls are faces of `[-1, 1]^3` without the `+z` side, all
+/// one-sided diffuse, a one-sided area light just below the ceiling, and two boxes.
+pub fn cornell() -> Scene {
+    let mut b = SceneBuilder::new(
+        "cornell",
+        look_at([0.0, 0.0, 3.9], [0.0, 0.0, 0.0], 39.3077),
+    );
+    b.defaults(RenderDefaults {
+        width: 256,
+        height: 256,
+        spp: 64,
+        max_depth: 8,
+    });
+    let white = b.material(Material::diffuse(Rgb::new(0.885809, 0.698859, 0.666422)));
+    let red = b.material(Material::diffuse(Rgb::new(0.570068, 0.0430135, 0.0443706)));
+    let green = b.material(Material::diffuse(Rgb::new(0.105421, 0.37798, 0.076425)));
+    // Normals point into the box.
+    b.shape(
+        rect([-1.0, -1.0, -1.0], [0.0, 0.0, 2.0], [2.0, 0.0, 0.0]),
+        white,
+        None,
+    ); // floor
+    b.shape(
+        rect([-1.0, 1.0, -1.0], [2.0, 0.0, 0.0], [0.0, 0.0, 2.0]),
+        white,
+        None,
+    ); // ceiling
+    b.shape(
+        rect([-1.0, -1.0, -1.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]),
+        white,
+        None,
+    ); // back
+    b.shape(
+        rect([-1.0, -1.0, -1.0], [0.0, 2.0, 0.0], [0.0, 0.0, 2.0]),
+        red,
+        None,
+    ); // left
+    b.shape(
+        rect([1.0, -1.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0]),
+        green,
+        None,
+    ); // right
+    let light = Emission {
+        le: Rgb::new(18.387, 13.9873, 6.75357),
+        two_sided: false,
+    };
+    b.shape(
+        rect([-0.23, 0.99, -0.18], [0.46, 0.0, 0.0], [0.0, 0.0, 0.38]),
+        white,
+        Some(light),
+    );
+    let tall = Affine3A::from_translation(Vec3::new(-0.33, -0.4, -0.28))
+        * Affine3A::from_rotation_y(18.25f32.to_radians())
+        * Affine3A::from_scale(Vec3::new(0.3, 0.61, 0.3));
+    let short = Affine3A::from_translation(Vec3::new(0.335, -0.7, 0.38))
+        * Affine3A::from_rotation_y(-17f32.to_radians())
+        * Affine3A::from_scale(Vec3::splat(0.3));
+    add_box(&mut b, tall, white);
+    add_box(&mut b, short, white);
+    b.build()
+}
+
+/// A unit diffuse sphere of albedo 0.8 in a constant environment of radiance 1.
+pub fn furnace() -> Scene {
+    let mut b = SceneBuilder::new("furnace", look_at([0.0, 0.0, 4.0], [0.0, 0.0, 0.0], 40.0));
+    b.defaults(RenderDefaults {
+        width: 64,
+        height: 64,
+        spp: 64,
+        max_depth: 8,
+    });
+    let m = b.material(Material::diffuse(Rgb::splat(0.8)));
+    b.shape(
+        Shape::Sphere {
+            center: Vec3::ZERO,
+            radius: 1.0,
+        },
+        m,
+        None,
+    );
+    b.environment(Environment::Constant { le: Rgb::WHITE });
+    b.build()
+}
+
+/// The camera inside a closed two-sided diffuse sphere of albedo `albedo` that emits `le`
+/// everywhere. With at most `d` bounces every pixel's expected value is
+/// `le (1 - albedo^(d+1)) / (1 - albedo)`.
+pub fn furnace_closed(albedo: f32, le: f32) -> Scene {
+    let mut b = SceneBuilder::new(
+        "furnace-closed",
+        look_at([0.0, 0.0, 0.0], [0.0, 0.0, -1.0], 60.0),
+    );
+    b.defaults(RenderDefaults {
+        width: 32,
+        height: 32,
+        spp: 64,
+        max_depth: 8,
+    });
+    let m = b.material(Material::Diffuse {
+        albedo: Texture::Constant(Rgb::splat(albedo)),
+        two_sided: true,
+    });
+    b.shape(
+        Shape::Sphere {
+            center: Vec3::ZERO,
+            radius: 1.0,
+        },
+        m,
+        Some(Emission {
+            le: Rgb::splat(le),
+            two_sided: true,
+        }),
+    );
+    b.build()
+}
+
+/// Half the side of the `plane-light` square light.
+pub const PLANE_LIGHT_HALF_SIDE: f32 = 0.25;
+/// Height of the `plane-light` light above the floor.
+pub const PLANE_LIGHT_HEIGHT: f32 = 1.0;
+/// Radiance of the `plane-light` light.
+pub const PLANE_LIGHT_LE: f32 = 10.0;
+/// Albedo of the `plane-light` floor.
+pub const PLANE_LIGHT_ALBEDO: f32 = 0.5;
+
+/// Irradiance at the floor point straight below the centre of the `plane-light` light.
+///
+/// Lambert's polygon formula `E = (Le / 2) sum_i gamma_i cos(beta_i)` over the square's four
+/// edges (each subtending `gamma = 2 atan(s)` with `cos(beta) = s`, `s = a / sqrt(a^2 + h^2)`,
+/// `a` the half side, `h` the height) gives `E = 4 Le s atan(s)`. The floor there reflects
+/// `Lo = albedo E / pi`.
+pub fn plane_light_irradiance() -> f32 {
+    let (a, h) = (PLANE_LIGHT_HALF_SIDE, PLANE_LIGHT_HEIGHT);
+    let s = a / (a * a + h * h).sqrt();
+    4.0 * PLANE_LIGHT_LE * s * s.atan()
+}
+
+/// A 10 x 10 diffuse floor at `y = 0` under a one-sided square light facing down.
+pub fn plane_light() -> Scene {
+    let mut b = SceneBuilder::new(
+        "plane-light",
+        look_at([0.0, 2.5, 3.0], [0.0, 0.0, 0.0], 50.0),
+    );
+    b.defaults(RenderDefaults {
+        width: 64,
+        height: 64,
+        spp: 64,
+        max_depth: 8,
+    });
+    let floor = b.material(Material::diffuse(Rgb::splat(PLANE_LIGHT_ALBEDO)));
+    let black = b.material(Material::diffuse(Rgb::BLACK));
+    b.shape(
+        rect([-5.0, 0.0, -5.0], [0.0, 0.0, 10.0], [10.0, 0.0, 0.0]),
+        floor,
+        None,
+    );
+    let (a, h) = (PLANE_LIGHT_HALF_SIDE, PLANE_LIGHT_HEIGHT);
+    b.shape(
+        rect([-a, h, -a], [2.0 * a, 0.0, 0.0], [0.0, 0.0, 2.0 * a]),
+        black,
+        Some(Emission {
+            le: Rgb::splat(PLANE_LIGHT_LE),
+            two_sided: false,
+        }),
+    );
+    b.build()
+}
+
+/// Whitted's 1980 picture: a glass and a mirror sphere over a red-and-yellow checkerboard,
+/// lit by a point light under a sky-blue background.
+pub fn whitted() -> Scene {
+    let mut b = SceneBuilder::new("whitted", look_at([0.0, 1.6, 5.0], [0.0, 0.7, 0.0], 45.0));
+    b.defaults(RenderDefaults {
+        width: 320,
+        height: 240,
+        spp: 16,
+        max_depth: 10,
+    });
+    let checker = b.material(Material::Diffuse {
+        albedo: Texture::Checker {
+            a: Rgb::new(0.8, 0.1, 0.05),
+            b: Rgb::new(0.85, 0.75, 0.1),
+            scale: 8.0,
+        },
+        two_sided: false,
+    });
+    let glass = b.material(Material::Dielectric { eta: 1.5 });
+    let mirror = b.material(Material::Mirror {
+        reflectance: Rgb::splat(0.9),
+    });
+    b.shape(
+        rect([-4.0, 0.0, -4.0], [0.0, 0.0, 8.0], [8.0, 0.0, 0.0]),
+        checker,
+        None,
+    );
+    b.shape(
+        Shape::Sphere {
+            center: Vec3::new(0.5, 1.0, 0.8),
+            radius: 0.6,
+        },
+        glass,
+        None,
+    );
+    b.shape(
+        Shape::Sphere {
+            center: Vec3::new(-0.9, 0.75, -0.8),
+            radius: 0.75,
+        },
+        mirror,
+        None,
+    );
+    b.point_light(Vec3::new(2.0, 5.0, 3.0), Rgb::splat(30.0));
+    b.environment(Environment::Constant {
+        le: Rgb::new(0.25, 0.4, 0.65),
+    });
+    b.build()
+}
+
+/// A diffuse sphere, a rough aluminium sphere and a diffuse box on a floor, under the
+/// procedural sky with a sun.
+pub fn env_sun() -> Scene {
+    let mut b = SceneBuilder::new("env-sun", look_at([0.0, 2.0, 6.0], [0.0, 0.8, 0.0], 50.0));
+    b.defaults(RenderDefaults {
+        width: 256,
+        height: 192,
+        spp: 64,
+        max_depth: 8,
+    });
+    let ground = b.material(Material::diffuse(Rgb::splat(0.5)));
+    let clay = b.material(Material::diffuse(Rgb::new(0.7, 0.3, 0.2)));
+    let metal = b.material(Material::aluminium(0.1));
+    let paint = b.material(Material::diffuse(Rgb::new(0.3, 0.5, 0.7)));
+    b.shape(
+        rect([-10.0, 0.0, -10.0], [0.0, 0.0, 20.0], [20.0, 0.0, 0.0]),
+        ground,
+        None,
+    );
+    b.shape(
+        Shape::Sphere {
+            center: Vec3::new(-1.1, 1.0, 0.0),
+            radius: 1.0,
+        },
+        clay,
+        None,
+    );
+    b.shape(
+        Shape::Sphere {
+            center: Vec3::new(1.1, 1.0, 0.0),
+            radius: 1.0,
+        },
+        metal,
+        None,
+    );
+    let t = Affine3A::from_scale_rotation_translation(
+        Vec3::splat(0.4),
+        Quat::from_rotation_y(0.6),
+        Vec3::new(0.0, 0.4, 1.6),
+    );
+    add_box(&mut b, t, paint);
+    b.environment(Environment::Sky(Box::new(Sky::new(SkyParams::default()))));
+    b.build()
+}
+
+/// Veach's multiple-importance-sampling scene (thesis figure 9.2): four rough-metal plates,
+/// each turned to reflect the row of four sphere lights into the camera. Plate roughness
+/// grows from the farthest plate to the nearest; the lights grow in radius while their power
+/// stays equal.
+pub fn glossy_lights() -> Scene {
+    let camera = look_at([0.0, 2.0, 15.0], [0.0, -2.0, 2.5], 32.0);
+    let mut b = SceneBuilder::new("glossy-lights", camera);
+    b.defaults(RenderDefaults {
+        width: 384,
+        height: 256,
+        spp: 64,
+        max_depth: 8,
+    });
+    let backdrop = b.material(Material::diffuse(Rgb::splat(0.4)));
+    let lamp = b.material(Material::diffuse(Rgb::BLACK));
+    b.shape(
+        rect([-10.0, -4.0, -4.0], [0.0, 0.0, 24.0], [20.0, 0.0, 0.0]),
+        backdrop,
+        None,
+    );
+    b.shape(
+        rect([-10.0, -4.0, -2.0], [20.0, 0.0, 0.0], [0.0, 14.0, 0.0]),
+        backdrop,
+        None,
+    );
+    let light_row = Vec3::new(0.0, -0.5, -0.5);
+    for (k, (x, radius)) in [(-3.0f32, 0.03f32), (-1.0, 0.1), (1.0, 0.3), (3.0, 0.9)]
+        .into_iter()
+        .enumerate()
+    {
+        let le = 0.8 / (radius * radius);
+        let tint = [
+            Rgb::new(1.0, 0.85, 0.7),
+            Rgb::new(0.9, 1.0, 0.8),
+            Rgb::new(0.8, 0.9, 1.0),
+            Rgb::new(1.0, 0.8, 1.0),
+        ][k];
+        b.shape(
+            Shape::Sphere {
+                center: light_row + Vec3::X * x,
+                radius,
+            },
+            lamp,
+            Some(Emission {
+                le: tint * le,
+                two_sided: false,
+            }),
+        );
+    }
+    for (k, alpha) in [0.005f32, 0.02, 0.05, 0.15].into_iter().enumerate() {
+        let c = Vec3::new(0.0, -1.25 - 0.55 * k as f32, 1.0 + 1.1 * k as f32);
+        let to_cam = (camera.from - c).normalize();
+        let to_light = (light_row - c).normalize();
+        let n = (to_cam + to_light).normalize();
+        let along = n.cross(Vec3::X).normalize();
+        let (half_w, half_d) = (4.0, 0.45);
+        let p0 = c - Vec3::X * half_w - along * half_d;
+        let plate = b.material(Material::aluminium(alpha));
+        // Order the edges so that the front side faces n.
+        let (e1, e2) = (along * (2.0 * half_d), Vec3::X * (2.0 * half_w));
+        let (e1, e2) = if e1.cross(e2).dot(n) > 0.0 {
+            (e1, e2)
+        } else {
+            (e2, e1)
+        };
+        b.shape(Shape::Parallelogram { p0, e1, e2 }, plate, None);
+    }
+    b.build()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_listed_scene_loads() {
+        for (name, _) in SCENES {
+            let s = load(name).expect("listed scenes exist");
+            assert_eq!(s.name, *name);
+            assert!(!s.prims.is_empty());
+            assert!(s.features.has_emitters(), "{name} has no light");
+        }
+        assert!(load("no-such-scene").is_none());
+    }
+
+    #[test]
+    fn cornell_features() {
+        let s = cornell();
+        assert_eq!(s.prims.len(), 5 + 1 + 12);
+        assert_eq!(s.features.area_lights, 1);
+        assert!(!s.features.environment && !s.features.delta_bsdfs);
+    }
+
+    #[test]
+    fn plane_light_closed_form_limits() {
+        // A tiny light approaches the point-source law E = Le A / h^2.
+        let (a, h) = (PLANE_LIGHT_HALF_SIDE, PLANE_LIGHT_HEIGHT);
+        let e = plane_light_irradiance();
+        let point_law = PLANE_LIGHT_LE * 4.0 * a * a / (h * h);
+        assert!(e < point_law && e > 0.8 * point_law, "{e} vs {point_law}");
+    }
+}

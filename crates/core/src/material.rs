@@ -1,0 +1,330 @@
+//! Materials and the BSDFs they produce at a surface point.
+//!
+//! A [`Material`] is what a scene stores (possibly textured); a [`Bsdf`] is the material
+//! resolved at one hit, with its shading frame. `eval`, `pdf` and `sample` of every lobe live
+//! together in [`Bsdf`], so the three can never disagree.
+
+use crate::color::Rgb;
+use crate::frame::Frame;
+use crate::microfacet::Ggx;
+use crate::optics::{fresnel_conductor, fresnel_dielectric};
+use crate::sampling;
+use glam::{Vec2, Vec3};
+use std::f32::consts::FRAC_1_PI;
+
+/// A colour that may vary over a surface.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Texture {
+    /// The same colour everywhere.
+    Constant(Rgb),
+    /// A checkerboard in surface coordinates: `scale` squares along each of `u` and `v`.
+    Checker {
+        /// Colour of the squares with an even index sum.
+        a: Rgb,
+        /// Colour of the others.
+        b: Rgb,
+        /// Squares per unit of `u` and `v`.
+        scale: f32,
+    },
+}
+
+impl Texture {
+    /// The colour at surface coordinates `uv`.
+    pub fn eval(&self, uv: Vec2) -> Rgb {
+        match *self {
+            Texture::Constant(c) => c,
+            Texture::Checker { a, b, scale } => {
+                let i = (uv.x * scale).floor() as i64 + (uv.y * scale).floor() as i64;
+                if i.rem_euclid(2) == 0 { a } else { b }
+            }
+        }
+    }
+}
+
+/// A surface material as stored in a scene.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Material {
+    /// Lambertian reflection `fr = albedo / pi`. One-sided materials are black from behind
+    /// (as Mitsuba 3's `diffuse`); two-sided ones reflect on both sides.
+    Diffuse {
+        /// Reflectance in `[0, 1]` per channel.
+        albedo: Texture,
+        /// Reflect on the back side too.
+        two_sided: bool,
+    },
+    /// A perfect mirror (a delta BSDF).
+    Mirror {
+        /// Reflectance per channel.
+        reflectance: Rgb,
+    },
+    /// A smooth dielectric boundary (glass): Fresnel reflection and refraction, both delta.
+    Dielectric {
+        /// Interior over exterior refractive index (1.5 for glass in air).
+        eta: f32,
+    },
+    /// A rough conductor: GGX microfacets with Smith shadowing and conductor Fresnel.
+    Conductor {
+        /// Real part of the complex refractive index, per channel.
+        eta: Rgb,
+        /// Imaginary part (absorption), per channel.
+        k: Rgb,
+        /// GGX roughness in `[1e-3, 1]`.
+        alpha: f32,
+    },
+}
+
+impl Material {
+    /// A one-sided Lambertian material with constant albedo.
+    pub fn diffuse(albedo: Rgb) -> Self {
+        Material::Diffuse {
+            albedo: Texture::Constant(albedo),
+            two_sided: false,
+        }
+    }
+
+    /// Aluminium-like conductor (`eta`, `k` at 650/550/450 nm) with roughness `alpha`.
+    pub fn aluminium(alpha: f32) -> Self {
+        Material::Conductor {
+            eta: Rgb::new(1.66, 0.88, 0.52),
+            k: Rgb::new(8.06, 6.42, 5.23),
+            alpha,
+        }
+    }
+
+    /// True if every lobe is a Dirac delta (mirror, glass): light sampling cannot help.
+    pub fn is_delta(&self) -> bool {
+        matches!(self, Material::Mirror { .. } | Material::Dielectric { .. })
+    }
+
+    /// True if light can pass through.
+    pub fn has_transmission(&self) -> bool {
+        matches!(self, Material::Dielectric { .. })
+    }
+
+    /// The BSDF at a surface point with shading normal `ns` and coordinates `uv`.
+    pub fn bsdf(&self, ns: Vec3, uv: Vec2) -> Bsdf {
+        let lobe = match *self {
+            Material::Diffuse { albedo, two_sided } => Lobe::Diffuse {
+                albedo: albedo.eval(uv),
+                two_sided,
+            },
+            Material::Mirror { reflectance } => Lobe::Mirror { reflectance },
+            Material::Dielectric { eta } => Lobe::Dielectric { eta },
+            Material::Conductor { eta, k, alpha } => Lobe::Conductor {
+                eta,
+                k,
+                ggx: Ggx { alpha },
+            },
+        };
+        Bsdf {
+            frame: Frame::from_normal(ns),
+            lobe,
+        }
+    }
+}
+
+/// A material resolved at one surface point (textures evaluated).
+#[derive(Clone, Copy, Debug)]
+pub enum Lobe {
+    /// See [`Material::Diffuse`].
+    Diffuse {
+        /// Reflectance here.
+        albedo: Rgb,
+        /// Reflect on the back side too.
+        two_sided: bool,
+    },
+    /// See [`Material::Mirror`].
+    Mirror {
+        /// Reflectance.
+        reflectance: Rgb,
+    },
+    /// See [`Material::Dielectric`].
+    Dielectric {
+        /// Interior over exterior index.
+        eta: f32,
+    },
+    /// See [`Material::Conductor`].
+    Conductor {
+        /// Real index.
+        eta: Rgb,
+        /// Absorption.
+        k: Rgb,
+        /// Microfacet distribution.
+        ggx: Ggx,
+    },
+}
+
+/// A direction sampled from a BSDF.
+#[derive(Clone, Copy, Debug)]
+pub struct BsdfSample {
+    /// The sampled incident direction (world space, unit length).
+    pub wi: Vec3,
+    /// The estimator weight `fr(wo, wi) |cos(theta_i)| / pdf(wi)`.
+    pub weight: Rgb,
+    /// Density of `wi` in solid angle; for delta lobes the discrete probability of the
+    /// chosen lobe.
+    pub pdf: f32,
+    /// True when `wi` came from a Dirac delta lobe (no density exists: skip MIS and NEE).
+    pub delta: bool,
+}
+
+/// A BSDF at one surface point: a lobe in a local shading frame.
+#[derive(Clone, Copy, Debug)]
+pub struct Bsdf {
+    /// Shading frame; local `z` is the shading normal.
+    pub frame: Frame,
+    /// The scattering model.
+    pub lobe: Lobe,
+}
+
+impl Bsdf {
+    /// True for mirror and glass.
+    pub fn is_delta(&self) -> bool {
+        matches!(self.lobe, Lobe::Mirror { .. } | Lobe::Dielectric { .. })
+    }
+
+    /// The colour the debug albedo integrator shows: reflectance at normal incidence.
+    pub fn albedo(&self) -> Rgb {
+        match self.lobe {
+            Lobe::Diffuse { albedo, .. } => albedo,
+            Lobe::Mirror { reflectance } => reflectance,
+            Lobe::Dielectric { .. } => Rgb::WHITE,
+            Lobe::Conductor { eta, k, .. } => fresnel_conductor(1.0, eta, k),
+        }
+    }
+
+    // ANCHOR: bsdf_eval
+    /// The BSDF value `fr(wo, wi)` (without the cosine), world directions; zero for delta
+    /// lobes.
+    pub fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
+        let (wo, wi) = (self.frame.to_local(wo), self.frame.to_local(wi));
+        match self.lobe {
+            Lobe::Diffuse { albedo, two_sided } => {
+                if wo.z * wi.z > 0.0 && (two_sided || wo.z > 0.0) {
+                    albedo * FRAC_1_PI
+                } else {
+                    Rgb::BLACK
+                }
+            }
+            Lobe::Mirror { .. } | Lobe::Dielectric { .. } => Rgb::BLACK,
+            Lobe::Conductor { eta, k, ggx } => {
+                if wo.z <= 0.0 || wi.z <= 0.0 {
+                    return Rgb::BLACK;
+                }
+                let wm = (wo + wi).normalize();
+                let f = fresnel_conductor(wo.dot(wm), eta, k);
+                f * (ggx.d(wm) * ggx.g2(wo, wi) / (4.0 * wo.z * wi.z))
+            }
+        }
+    }
+    // ANCHOR_END: bsdf_eval
+
+    /// Density in solid angle with which [`Bsdf::sample`] returns `wi` for `wo`; zero for
+    /// delta lobes.
+    pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+        let (wo, wi) = (self.frame.to_local(wo), self.frame.to_local(wi));
+        match self.lobe {
+            Lobe::Diffuse { two_sided, .. } => {
+                if wo.z * wi.z > 0.0 && (two_sided || wo.z > 0.0) {
+                    wi.z.abs() * FRAC_1_PI
+                } else {
+                    0.0
+                }
+            }
+            Lobe::Mirror { .. } | Lobe::Dielectric { .. } => 0.0,
+            Lobe::Conductor { ggx, .. } => {
+                if wo.z <= 0.0 || wi.z <= 0.0 {
+                    return 0.0;
+                }
+                let wm = (wo + wi).normalize();
+                ggx.visible_pdf(wo, wm) / (4.0 * wo.dot(wm))
+            }
+        }
+    }
+
+    /// Samples an incident direction `wi` for the outgoing direction `wo` (world space).
+    ///
+    /// `u_lobe` chooses between reflection and transmission for glass; `u` drives the
+    /// direction. Returns `None` when the BSDF is black for `wo`.
+    pub fn sample(&self, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
+        let wo_l = self.frame.to_local(wo);
+        if wo_l.z == 0.0 {
+            return None;
+        }
+        let to_world = |wi_l: Vec3| self.frame.to_world(wi_l).normalize();
+        match self.lobe {
+            Lobe::Diffuse { albedo, two_sided } => {
+                if !(two_sided || wo_l.z > 0.0) {
+                    return None;
+                }
+                let mut wi_l = sampling::square_to_cosine_hemisphere(u);
+                if wo_l.z < 0.0 {
+                    wi_l.z = -wi_l.z;
+                }
+                if wi_l.z == 0.0 {
+                    return None;
+                }
+                Some(BsdfSample {
+                    wi: to_world(wi_l),
+                    weight: albedo,
+                    pdf: wi_l.z.abs() * FRAC_1_PI,
+                    delta: false,
+                })
+            }
+            Lobe::Mirror { reflectance } => Some(BsdfSample {
+                wi: to_world(Vec3::new(-wo_l.x, -wo_l.y, wo_l.z)),
+                weight: reflectance,
+                pdf: 1.0,
+                delta: true,
+            }),
+            Lobe::Dielectric { eta } => {
+                let f = fresnel_dielectric(wo_l.z, eta);
+                if u_lobe < f {
+                    Some(BsdfSample {
+                        wi: to_world(Vec3::new(-wo_l.x, -wo_l.y, wo_l.z)),
+                        weight: Rgb::WHITE,
+                        pdf: f,
+                        delta: true,
+                    })
+                } else {
+                    // Relative index across the boundary in the direction light travels to wo.
+                    let (n, eta_rel) = if wo_l.z > 0.0 {
+                        (Vec3::Z, eta)
+                    } else {
+                        (-Vec3::Z, 1.0 / eta)
+                    };
+                    let wi_l = crate::optics::refract(wo_l, n, eta_rel)?;
+                    Some(BsdfSample {
+                        wi: to_world(wi_l),
+                        // Radiance is compressed by eta^2 when it crosses into a denser medium.
+                        weight: Rgb::splat(1.0 / (eta_rel * eta_rel)),
+                        pdf: 1.0 - f,
+                        delta: true,
+                    })
+                }
+            }
+            Lobe::Conductor { ggx, .. } => {
+                if wo_l.z <= 0.0 {
+                    return None;
+                }
+                let wm = ggx.sample_visible(wo_l, u);
+                let wi_l = crate::optics::reflect(wo_l, wm);
+                if wi_l.z <= 0.0 {
+                    return None;
+                }
+                let wi = to_world(wi_l);
+                let pdf = self.pdf(wo, wi);
+                if !(pdf > 0.0) {
+                    return None;
+                }
+                let weight = self.eval(wo, wi) * (self.frame.to_local(wi).z / pdf);
+                Some(BsdfSample {
+                    wi,
+                    weight,
+                    pdf,
+                    delta: false,
+                })
+            }
+        }
+    }
+}

@@ -1,0 +1,267 @@
+//! Triangle meshes (Wavefront OBJ or generated), boxes, and transforms of shapes.
+
+use crate::shape::Shape;
+use glam::{Affine3A, Mat3, Vec3};
+use std::f32::consts::PI;
+use std::path::Path;
+
+/// An indexed triangle mesh with optional per-vertex normals.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct TriangleMesh {
+    /// Vertex positions.
+    pub positions: Vec<Vec3>,
+    /// Per-vertex shading normals: empty, or one per position.
+    pub normals: Vec<Vec3>,
+    /// Vertex indices of each triangle, counter-clockwise seen from the front.
+    pub indices: Vec<[u32; 3]>,
+}
+
+/// Why an OBJ file could not be used.
+#[derive(Debug, thiserror::Error)]
+pub enum MeshError {
+    /// `tobj` could not read or parse the file.
+    #[error("cannot load OBJ file {path}: {source}")]
+    Load {
+        /// The file.
+        path: String,
+        /// The parser's reason.
+        source: tobj::LoadError,
+    },
+    /// The file parsed but holds no triangles.
+    #[error("OBJ file {path} contains no triangles")]
+    Empty {
+        /// The file.
+        path: String,
+    },
+}
+
+impl TriangleMesh {
+    /// Loads every model of an OBJ file into one mesh (faces are triangulated).
+    pub fn load_obj(path: &Path) -> Result<Self, MeshError> {
+        let opts = tobj::LoadOptions {
+            triangulate: true,
+            single_index: true,
+            ..Default::default()
+        };
+        let (models, _) = tobj::load_obj(path, &opts).map_err(|source| MeshError::Load {
+            path: path.display().to_string(),
+            source,
+        })?;
+        let mut mesh = TriangleMesh::default();
+        let mut all_have_normals = true;
+        for m in &models {
+            let base = mesh.positions.len() as u32;
+            let m = &m.mesh;
+            mesh.positions.extend(
+                m.positions
+                    .chunks_exact(3)
+                    .map(|p| Vec3::new(p[0], p[1], p[2])),
+            );
+            if m.normals.len() == m.positions.len() {
+                mesh.normals.extend(
+                    m.normals
+                        .chunks_exact(3)
+                        .map(|n| Vec3::new(n[0], n[1], n[2])),
+                );
+            } else {
+                all_have_normals = false;
+            }
+            mesh.indices.extend(
+                m.indices
+                    .chunks_exact(3)
+                    .map(|t| [base + t[0], base + t[1], base + t[2]]),
+            );
+        }
+        if !all_have_normals {
+            mesh.normals.clear();
+        }
+        if mesh.indices.is_empty() {
+            return Err(MeshError::Empty {
+                path: path.display().to_string(),
+            });
+        }
+        Ok(mesh)
+    }
+
+    /// A unit sphere tessellated into `rings` x `segments` quads (two triangles each), with
+    /// radial bumps of relative height `bumps` (0 for a smooth sphere) and smooth normals.
+    ///
+    /// Used for benchmarks: `uv_sphere(256, 256, 0.05)` has 130k triangles.
+    pub fn uv_sphere(rings: u32, segments: u32, bumps: f32) -> Self {
+        let mut mesh = TriangleMesh::default();
+        for r in 0..=rings {
+            let theta = PI * r as f32 / rings as f32;
+            for s in 0..=segments {
+                let phi = 2.0 * PI * s as f32 / segments as f32;
+                let n = Vec3::new(
+                    theta.sin() * phi.cos(),
+                    theta.cos(),
+                    theta.sin() * phi.sin(),
+                );
+                let h = 1.0 + bumps * (7.0 * theta).sin() * (11.0 * phi).sin();
+                mesh.positions.push(n * h);
+                mesh.normals.push(n);
+            }
+        }
+        let row = segments + 1;
+        for r in 0..rings {
+            for s in 0..segments {
+                let (a, b) = (r * row + s, r * row + s + 1);
+                let (c, d) = (a + row, b + row);
+                if r != 0 {
+                    mesh.indices.push([a, b, c]);
+                }
+                if r != rings - 1 {
+                    mesh.indices.push([b, d, c]);
+                }
+            }
+        }
+        mesh
+    }
+
+    /// The mesh with `t` applied to positions (and its inverse transpose to normals).
+    pub fn transformed(&self, t: &Affine3A) -> Self {
+        let normal_matrix = Mat3::from(t.matrix3).inverse().transpose();
+        let flip = t.matrix3.determinant() < 0.0;
+        TriangleMesh {
+            positions: self
+                .positions
+                .iter()
+                .map(|p| t.transform_point3(*p))
+                .collect(),
+            normals: self
+                .normals
+                .iter()
+                .map(|n| (normal_matrix * *n).normalize_or_zero())
+                .collect(),
+            indices: self
+                .indices
+                .iter()
+                .map(|&[a, b, c]| if flip { [a, c, b] } else { [a, b, c] })
+                .collect(),
+        }
+    }
+
+    /// The triangles as shapes, with each triangle's three vertex normals (if any).
+    pub fn triangles(&self) -> impl Iterator<Item = (Shape, Option<[Vec3; 3]>)> + '_ {
+        self.indices.iter().map(|&[a, b, c]| {
+            let (pa, pb, pc) = (
+                self.positions[a as usize],
+                self.positions[b as usize],
+                self.positions[c as usize],
+            );
+            let normals = (!self.normals.is_empty()).then(|| {
+                [
+                    self.normals[a as usize],
+                    self.normals[b as usize],
+                    self.normals[c as usize],
+                ]
+            });
+            (
+                Shape::Triangle {
+                    p0: pa,
+                    e1: pb - pa,
+                    e2: pc - pa,
+                },
+                normals,
+            )
+        })
+    }
+}
+
+/// The six faces of the cube `[-1, 1]^3` as parallelograms with outward normals.
+pub fn unit_cube_faces() -> [Shape; 6] {
+    let face = |p0: [f32; 3], e1: [f32; 3], e2: [f32; 3]| Shape::Parallelogram {
+        p0: Vec3::from(p0),
+        e1: Vec3::from(e1),
+        e2: Vec3::from(e2),
+    };
+    [
+        face([1.0, -1.0, -1.0], [0.0, 2.0, 0.0], [0.0, 0.0, 2.0]),
+        face([-1.0, -1.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0]),
+        face([-1.0, 1.0, -1.0], [0.0, 0.0, 2.0], [2.0, 0.0, 0.0]),
+        face([-1.0, -1.0, -1.0], [2.0, 0.0, 0.0], [0.0, 0.0, 2.0]),
+        face([-1.0, -1.0, 1.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]),
+        face([-1.0, -1.0, -1.0], [0.0, 2.0, 0.0], [2.0, 0.0, 0.0]),
+    ]
+}
+
+/// Why a transform cannot be applied to a shape.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum TransformError {
+    /// Spheres stay spheres only under rotation, translation and uniform scale.
+    #[error("a sphere can only be transformed by rotation, translation and uniform scale")]
+    NonUniformSphere,
+    /// The transform collapses the shape (zero determinant).
+    #[error("the transform is singular (it flattens the shape)")]
+    Singular,
+}
+
+/// `shape` mapped by the affine transform `t`, keeping its front side.
+pub fn transform_shape(shape: &Shape, t: &Affine3A) -> Result<Shape, TransformError> {
+    let det = t.matrix3.determinant();
+    if det == 0.0 || !det.is_finite() {
+        return Err(TransformError::Singular);
+    }
+    let v = |e: Vec3| t.transform_vector3(e);
+    Ok(match *shape {
+        Shape::Triangle { p0, e1, e2 } | Shape::Parallelogram { p0, e1, e2 } => {
+            let (p0, mut e1, mut e2) = (t.transform_point3(p0), v(e1), v(e2));
+            if det < 0.0 {
+                std::mem::swap(&mut e1, &mut e2);
+            }
+            match shape {
+                Shape::Triangle { .. } => Shape::Triangle { p0, e1, e2 },
+                _ => Shape::Parallelogram { p0, e1, e2 },
+            }
+        }
+        Shape::Sphere { center, radius } => {
+            let (sx, sy, sz) = (
+                v(Vec3::X).length(),
+                v(Vec3::Y).length(),
+                v(Vec3::Z).length(),
+            );
+            let orthogonal = v(Vec3::X).dot(v(Vec3::Y)).abs() <= 1e-5 * sx * sy
+                && v(Vec3::Y).dot(v(Vec3::Z)).abs() <= 1e-5 * sy * sz;
+            if !orthogonal || (sx - sy).abs() > 1e-5 * sx || (sx - sz).abs() > 1e-5 * sx {
+                return Err(TransformError::NonUniformSphere);
+            }
+            Shape::Sphere {
+                center: t.transform_point3(center),
+                radius: radius * sx,
+            }
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cube_faces_point_outwards() {
+        for f in unit_cube_faces() {
+            if let Shape::Parallelogram { p0, e1, e2 } = f {
+                let c = p0 + 0.5 * (e1 + e2);
+                assert!(e1.cross(e2).normalize().dot(c) > 0.99);
+            }
+        }
+    }
+
+    #[test]
+    fn generated_sphere_is_large_and_closed_ish() {
+        let m = TriangleMesh::uv_sphere(256, 256, 0.05);
+        assert!(m.indices.len() >= 100_000);
+        assert_eq!(m.normals.len(), m.positions.len());
+    }
+
+    #[test]
+    fn mirrored_transform_keeps_front_side() {
+        let t = Affine3A::from_scale(Vec3::new(-1.0, 1.0, 1.0));
+        let s = transform_shape(&unit_cube_faces()[0], &t).unwrap();
+        if let Shape::Parallelogram { p0, e1, e2 } = s {
+            let c = p0 + 0.5 * (e1 + e2);
+            assert!(e1.cross(e2).normalize().dot(c) > 0.99);
+        }
+    }
+}

@@ -1,0 +1,333 @@
+//! Geometric primitives: ray intersection, surface points, area and area sampling.
+
+use crate::aabb::Aabb;
+use crate::ray::{Ray, gamma};
+use crate::sampling::{self, Sample};
+use glam::{Vec2, Vec3};
+use std::f32::consts::PI;
+
+/// One primitive shape, in world space.
+///
+/// Rectangles, boxes and meshes are made of [`Shape::Parallelogram`]s and
+/// [`Shape::Triangle`]s; transforms are applied when a scene is built.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Shape {
+    /// The triangle `p0, p0 + e1, p0 + e2`; front side along `e1 x e2`.
+    Triangle {
+        /// First vertex.
+        p0: Vec3,
+        /// Second vertex minus the first.
+        e1: Vec3,
+        /// Third vertex minus the first.
+        e2: Vec3,
+    },
+    /// The parallelogram `p0 + a e1 + b e2`, `a, b` in `[0, 1]`; front side along `e1 x e2`.
+    Parallelogram {
+        /// A corner.
+        p0: Vec3,
+        /// First edge from the corner.
+        e1: Vec3,
+        /// Second edge from the corner.
+        e2: Vec3,
+    },
+    /// A sphere; front side outwards.
+    Sphere {
+        /// Centre.
+        center: Vec3,
+        /// Radius (positive).
+        radius: f32,
+    },
+}
+
+/// Where a ray meets a shape, before the surface details are computed.
+#[derive(Clone, Copy, Debug)]
+pub struct ShapeHit {
+    /// Ray parameter.
+    pub t: f32,
+    /// Surface coordinates: barycentrics `(b1, b2)` for triangles, edge fractions for
+    /// parallelograms; unused for spheres.
+    pub uv: Vec2,
+}
+
+/// A point on a surface with what shading needs of it.
+#[derive(Clone, Copy, Debug)]
+pub struct SurfacePoint {
+    /// Position.
+    pub p: Vec3,
+    /// Unit geometric normal on the front side.
+    pub n: Vec3,
+    /// Surface parameterisation in `[0, 1]^2`.
+    pub uv: Vec2,
+    /// Bound on the absolute error of `p` (see `ray::offset_origin`).
+    pub error: f32,
+}
+
+impl Shape {
+    /// The smallest axis-aligned box around the shape.
+    pub fn bounds(&self) -> Aabb {
+        match *self {
+            Shape::Triangle { p0, e1, e2 } => Aabb::from_point(p0).grow(p0 + e1).grow(p0 + e2),
+            Shape::Parallelogram { p0, e1, e2 } => Aabb::from_point(p0)
+                .grow(p0 + e1)
+                .grow(p0 + e2)
+                .grow(p0 + e1 + e2),
+            Shape::Sphere { center, radius } => Aabb {
+                min: center - Vec3::splat(radius),
+                max: center + Vec3::splat(radius),
+            },
+        }
+    }
+
+    /// Surface area.
+    pub fn area(&self) -> f32 {
+        match *self {
+            Shape::Triangle { e1, e2, .. } => 0.5 * e1.cross(e2).length(),
+            Shape::Parallelogram { e1, e2, .. } => e1.cross(e2).length(),
+            Shape::Sphere { radius, .. } => 4.0 * PI * radius * radius,
+        }
+    }
+
+    /// The nearest intersection with `0 < t < ray.t_max`, if any.
+    #[inline]
+    pub fn intersect(&self, ray: &Ray) -> Option<ShapeHit> {
+        match *self {
+            Shape::Triangle { p0, e1, e2 } => intersect_planar(p0, e1, e2, true, ray),
+            Shape::Parallelogram { p0, e1, e2 } => intersect_planar(p0, e1, e2, false, ray),
+            Shape::Sphere { center, radius } => intersect_sphere(center, radius, ray),
+        }
+    }
+
+    /// The surface point of a [`ShapeHit`] of `ray`.
+    pub fn surface_point(&self, ray: &Ray, hit: &ShapeHit) -> SurfacePoint {
+        match *self {
+            Shape::Triangle { p0, e1, e2 } | Shape::Parallelogram { p0, e1, e2 } => {
+                planar_point(p0, e1, e2, hit.uv)
+            }
+            Shape::Sphere { center, radius } => sphere_point(center, radius, ray.at(hit.t)),
+        }
+    }
+
+    /// A point uniformly distributed over the surface; `pdf` is `1 / area`.
+    pub fn sample_area(&self, u: Vec2) -> Sample<SurfacePoint> {
+        let value = match *self {
+            Shape::Triangle { p0, e1, e2 } => {
+                planar_point(p0, e1, e2, sampling::square_to_uniform_triangle(u))
+            }
+            Shape::Parallelogram { p0, e1, e2 } => planar_point(p0, e1, e2, u),
+            Shape::Sphere { center, radius } => sphere_point(
+                center,
+                radius,
+                center + radius * sampling::square_to_uniform_sphere(u),
+            ),
+        };
+        Sample {
+            value,
+            pdf: 1.0 / self.area(),
+        }
+    }
+}
+
+/// Moeller-Trumbore for triangles (`triangle`) and parallelograms (`!triangle`).
+#[inline(always)]
+fn intersect_planar(p0: Vec3, e1: Vec3, e2: Vec3, triangle: bool, ray: &Ray) -> Option<ShapeHit> {
+    let pvec = ray.d.cross(e2);
+    let det = e1.dot(pvec);
+    if det == 0.0 || !det.is_finite() {
+        return None;
+    }
+    let inv_det = 1.0 / det;
+    let tvec = ray.o - p0;
+    let u = tvec.dot(pvec) * inv_det;
+    if !(0.0..=1.0).contains(&u) {
+        return None;
+    }
+    let qvec = tvec.cross(e1);
+    let v = ray.d.dot(qvec) * inv_det;
+    if v < 0.0 || (if triangle { u + v > 1.0 } else { v > 1.0 }) {
+        return None;
+    }
+    let t = e2.dot(qvec) * inv_det;
+    if t > 0.0 && t < ray.t_max {
+        Some(ShapeHit {
+            t,
+            uv: Vec2::new(u, v),
+        })
+    } else {
+        None
+    }
+}
+
+/// The point `p0 + u e1 + v e2`, computed from the surface coordinates (not from the ray) so
+/// that its error depends only on the shape's own size and position.
+fn planar_point(p0: Vec3, e1: Vec3, e2: Vec3, uv: Vec2) -> SurfacePoint {
+    let a = uv.x * e1;
+    let b = uv.y * e2;
+    let p = p0 + a + b;
+    let error = gamma(7) * (p0.abs() + a.abs() + b.abs()).max_element();
+    SurfacePoint {
+        p,
+        n: e1.cross(e2).normalize(),
+        uv,
+        error,
+    }
+}
+
+/// Ray-sphere intersection with the discriminant computed as in pbrt-v4 (`r^2 - |f - (f.d) d|^2`
+/// instead of `b^2 - 4ac`), which stays accurate for rays starting near the surface.
+#[inline(always)]
+fn intersect_sphere(center: Vec3, radius: f32, ray: &Ray) -> Option<ShapeHit> {
+    let f = ray.o - center;
+    let a = ray.d.length_squared();
+    let half_b = f.dot(ray.d);
+    let c = f.length_squared() - radius * radius;
+    let l = f - (half_b / a) * ray.d;
+    let disc_over_a = radius * radius - l.length_squared();
+    if disc_over_a < 0.0 {
+        return None;
+    }
+    let root = (a * disc_over_a).sqrt();
+    let q = if half_b < 0.0 {
+        -half_b + root
+    } else {
+        -half_b - root
+    };
+    if q == 0.0 {
+        return None;
+    }
+    let (t0, t1) = {
+        let (x, y) = (q / a, c / q);
+        if x < y { (x, y) } else { (y, x) }
+    };
+    let t = if t0 > 0.0 { t0 } else { t1 };
+    if t > 0.0 && t < ray.t_max {
+        Some(ShapeHit { t, uv: Vec2::ZERO })
+    } else {
+        None
+    }
+}
+
+/// The sphere point nearest `p_approx`: re-projecting onto the sphere removes the error the
+/// ray parameter carried.
+fn sphere_point(center: Vec3, radius: f32, p_approx: Vec3) -> SurfacePoint {
+    let d = p_approx - center;
+    let len = d.length();
+    let n = if len > 0.0 { d / len } else { Vec3::Z };
+    let p = center + radius * n;
+    let phi = n.y.atan2(n.x);
+    let phi = if phi < 0.0 { phi + 2.0 * PI } else { phi };
+    let theta = n.z.clamp(-1.0, 1.0).acos();
+    SurfacePoint {
+        p,
+        n,
+        uv: Vec2::new(phi / (2.0 * PI), theta / PI),
+        error: gamma(8) * (center.abs() + Vec3::splat(radius)).max_element(),
+    }
+}
+
+/// Samples a direction from `p` towards the sphere, uniformly within the cone it subtends
+/// (more efficient than area sampling for small or distant spheres).
+///
+/// Returns the sphere point hit and the density in solid angle, or `None` when `p` is inside
+/// the sphere (then area sampling must be used).
+pub fn sample_sphere_cone(
+    center: Vec3,
+    radius: f32,
+    p: Vec3,
+    u: Vec2,
+) -> Option<Sample<SurfacePoint>> {
+    let to_center = center - p;
+    let dist_sq = to_center.length_squared();
+    if dist_sq <= radius * radius * (1.0 + 1e-4) {
+        return None;
+    }
+    let dist = dist_sq.sqrt();
+    let axis = to_center / dist;
+    let sin2_max = radius * radius / dist_sq;
+    let cos_max = (1.0 - sin2_max).max(0.0).sqrt();
+    let local = sampling::square_to_uniform_cone(u, cos_max);
+    let frame = crate::frame::Frame::from_normal(axis);
+    let wi = frame.to_world(local).normalize();
+    let ray = Ray::new(p, wi);
+    // Distance to the near intersection; at the cone's rim fall back to the tangent distance.
+    let t = intersect_sphere(center, radius, &ray)
+        .map(|h| h.t)
+        .unwrap_or_else(|| dist * local.z);
+    let point = sphere_point(center, radius, p + t * wi);
+    Some(Sample {
+        value: point,
+        pdf: sampling::square_to_uniform_cone_pdf(local, cos_max),
+    })
+}
+
+/// Density in solid angle of [`sample_sphere_cone`] for a direction that hits the sphere, or
+/// `None` if `p` is inside the sphere.
+pub fn sphere_cone_pdf(center: Vec3, radius: f32, p: Vec3) -> Option<f32> {
+    let dist_sq = (center - p).length_squared();
+    if dist_sq <= radius * radius * (1.0 + 1e-4) {
+        return None;
+    }
+    let cos_max = (1.0 - radius * radius / dist_sq).max(0.0).sqrt();
+    Some(1.0 / (2.0 * PI * (1.0 - cos_max)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn v3() -> impl Strategy<Value = Vec3> {
+        (-1.0f32..1.0, -1.0f32..1.0, -1.0f32..1.0).prop_map(|(x, y, z)| Vec3::new(x, y, z))
+    }
+
+    fn shape() -> impl Strategy<Value = Shape> {
+        prop_oneof![
+            (v3(), v3(), v3()).prop_map(|(p0, e1, e2)| Shape::Triangle { p0, e1, e2 }),
+            (v3(), v3(), v3()).prop_map(|(p0, e1, e2)| Shape::Parallelogram { p0, e1, e2 }),
+            (v3(), 0.05f32..1.0).prop_map(|(center, radius)| Shape::Sphere { center, radius }),
+        ]
+    }
+
+    fn on_surface(s: &Shape, p: Vec3) -> f32 {
+        match *s {
+            Shape::Triangle { p0, e1, e2 } | Shape::Parallelogram { p0, e1, e2 } => {
+                (p - p0).dot(e1.cross(e2).normalize()).abs()
+            }
+            Shape::Sphere { center, radius } => ((p - center).length() - radius).abs(),
+        }
+    }
+
+    proptest! {
+        /// Hits lie on the surface (relative 1e-4 of the shape's scale), t > 0, normals unit.
+        #[test]
+        fn hits_lie_on_the_surface(s in shape(), scale_exp in -3i32..5, o in v3(), d in v3()) {
+            let scale = 10f32.powi(scale_exp);
+            let s = match s {
+                Shape::Triangle { p0, e1, e2 } => Shape::Triangle { p0: p0 * scale, e1: e1 * scale, e2: e2 * scale },
+                Shape::Parallelogram { p0, e1, e2 } => Shape::Parallelogram { p0: p0 * scale, e1: e1 * scale, e2: e2 * scale },
+                Shape::Sphere { center, radius } => Shape::Sphere { center: center * scale, radius: radius * scale },
+            };
+            prop_assume!(s.area() > 1e-3 * scale * scale);
+            prop_assume!(d.length() > 1e-2);
+            let ray = Ray::new(o * 3.0 * scale, d.normalize());
+            if let Some(h) = s.intersect(&ray) {
+                prop_assert!(h.t > 0.0);
+                let sp = s.surface_point(&ray, &h);
+                prop_assert!(on_surface(&s, sp.p) <= 1e-4 * scale, "off surface by {}", on_surface(&s, sp.p));
+                prop_assert!((sp.p - ray.at(h.t)).length() <= 1e-4 * scale);
+                prop_assert!((sp.n.length() - 1.0).abs() < 1e-5);
+            }
+        }
+    }
+
+    #[test]
+    fn area_samples_have_inverse_area_pdf() {
+        let s = Shape::Parallelogram {
+            p0: Vec3::ZERO,
+            e1: Vec3::X * 2.0,
+            e2: Vec3::Y * 3.0,
+        };
+        let smp = s.sample_area(Vec2::new(0.5, 0.5));
+        assert!((smp.pdf - 1.0 / 6.0).abs() < 1e-6);
+        assert!((smp.value.p - Vec3::new(1.0, 1.5, 0.0)).length() < 1e-6);
+    }
+}
