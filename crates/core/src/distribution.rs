@@ -127,7 +127,7 @@ impl Distribution2D {
     /// # Panics
     /// If `weights.len()` is not a positive multiple of `width`.
     pub fn new(weights: &[f32], width: usize) -> Self {
-        assert!(width > 0 && !weights.is_empty() && weights.len() % width == 0);
+        assert!(width > 0 && !weights.is_empty() && weights.len().is_multiple_of(width));
         let rows: Vec<Distribution1D> = weights.chunks(width).map(Distribution1D::new).collect();
         let row_mass: Vec<f32> = weights
             .chunks(width)

@@ -75,8 +75,8 @@ impl Film {
     pub fn mean_rgb(&self) -> [f64; 3] {
         let mut s = [0.0; 3];
         for p in &self.pixels {
-            for c in 0..3 {
-                s[c] += p.mean[c];
+            for (sum, m) in s.iter_mut().zip(p.mean) {
+                *sum += m;
             }
         }
         s.map(|v| v / self.pixels.len().max(1) as f64)

@@ -22,7 +22,7 @@ pub trait Integrator: Sync {
     fn li(&self, ray: &Ray, scene: &Scene, sampler: &mut Sampler) -> Rgb;
 }
 
-/// Which surface property a [`Debug`] integrator shows.
+/// Which surface property a [`DebugIntegrator`] shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Aov {
     /// Shading normal mapped to colour, `0.5 + 0.5 n`.
@@ -50,12 +50,12 @@ impl Aov {
 /// Shows a property of the first surface hit: no light transport at all. Escaping rays
 /// are black.
 #[derive(Clone, Copy, Debug)]
-pub struct Debug {
+pub struct DebugIntegrator {
     /// What to show.
     pub aov: Aov,
 }
 
-impl Integrator for Debug {
+impl Integrator for DebugIntegrator {
     fn name(&self) -> String {
         format!("debug-{}", self.aov.name())
     }

@@ -22,6 +22,7 @@ pub mod integrator;
 pub mod light;
 pub mod material;
 pub mod mesh;
+pub mod metrics;
 pub mod microfacet;
 pub mod optics;
 pub mod ray;

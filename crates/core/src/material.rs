@@ -314,7 +314,7 @@ impl Bsdf {
                 }
                 let wi = to_world(wi_l);
                 let pdf = self.pdf(wo, wi);
-                if !(pdf > 0.0) {
+                if pdf.is_nan() || pdf <= 0.0 {
                     return None;
                 }
                 let weight = self.eval(wo, wi) * (self.frame.to_local(wi).z / pdf);

@@ -388,10 +388,9 @@ impl Scene {
             Light::Area { prim, .. } => {
                 let shape = &self.prims[*prim as usize].shape;
                 if let (LightSampling::SolidAngle, Shape::Sphere { center, radius }) = (how, shape)
+                    && let Some(pdf) = shape::sphere_cone_pdf(*center, *radius, p)
                 {
-                    if let Some(pdf) = shape::sphere_cone_pdf(*center, *radius, p) {
-                        return pdf;
-                    }
+                    return pdf;
                 }
                 let d = hit.p - p;
                 let dist_sq = d.length_squared();

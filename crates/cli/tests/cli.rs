@@ -1,0 +1,140 @@
+//! The `pt` command-line contract of DESIGN.md: listings, render with `--stats`, compare,
+//! and exit code 2 with no output file on bad input.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn pt(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_pt"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("pt runs")
+}
+
+fn files_in(dir: &Path) -> usize {
+    std::fs::read_dir(dir).expect("readable").count()
+}
+
+#[test]
+fn stages_and_scenes_are_listed() {
+    let dir = tempfile::tempdir().unwrap();
+    let stages = String::from_utf8(pt(&["stages"], dir.path()).stdout).unwrap();
+    assert!(stages.contains("debug"));
+    let scenes = String::from_utf8(pt(&["scenes"], dir.path()).stdout).unwrap();
+    for name in [
+        "cornell",
+        "furnace",
+        "furnace-closed",
+        "plane-light",
+        "whitted",
+        "env-sun",
+        "glossy-lights",
+    ] {
+        assert!(scenes.contains(name), "{name} missing from `pt scenes`");
+    }
+}
+
+#[test]
+fn render_writes_image_and_stats() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = pt(
+        &[
+            "render", "--stage", "debug", "--scene", "furnace", "--spp", "2", "--width", "16",
+            "--height", "12", "--out", "a.exr", "--stats", "s.json",
+        ],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stats: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("s.json")).unwrap()).unwrap();
+    for key in [
+        "stage",
+        "scene",
+        "width",
+        "height",
+        "spp",
+        "seed",
+        "seconds",
+        "samples_per_second",
+        "rays_per_second",
+        "mean_rgb",
+        "nonfinite_samples",
+    ] {
+        assert!(stats.get(key).is_some(), "stats lack {key}");
+    }
+    assert_eq!(stats["width"], 16);
+    assert_eq!(stats["spp"], 2);
+    let image = pt_core::image_io::RgbImage::read(&dir.path().join("a.exr")).unwrap();
+    assert_eq!((image.width, image.height), (16, 12));
+}
+
+#[test]
+fn compare_reports_metrics_as_json() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, aov) in [("a.pfm", "albedo"), ("b.pfm", "normals")] {
+        let args = [
+            "render", "--scene", "furnace", "--spp", "1", "--width", "8", "--height", "8", "--aov",
+            aov, "--out", name,
+        ];
+        assert!(pt(&args, dir.path()).status.success());
+    }
+    let out = pt(
+        &[
+            "compare", "a.pfm", "b.pfm", "--json", "m.json", "--diff", "d.png",
+        ],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("m.json")).unwrap()).unwrap();
+    for key in ["mse", "relmse", "mae", "mean_a", "mean_b"] {
+        assert!(m[key].as_f64().is_some(), "metrics lack {key}");
+    }
+    assert!(m["mse"].as_f64().unwrap() > 0.0);
+    assert!(dir.path().join("d.png").exists());
+}
+
+#[test]
+fn bad_input_exits_2_names_the_value_and_writes_nothing() {
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["render", "--scene", "no-such-scene", "--out", "x.png"],
+            "no-such-scene",
+        ),
+        (
+            &["render", "--stage", "no-such-stage", "--out", "x.png"],
+            "no-such-stage",
+        ),
+        (&["render", "--aov", "colour", "--out", "x.png"], "colour"),
+        (&["render", "--spp", "0", "--out", "x.png"], "--spp"),
+        (&["render", "--spp", "1", "--out", "x.bmp"], "x.bmp"),
+        (
+            &["compare", "missing-a.png", "missing-b.png"],
+            "missing-a.png",
+        ),
+    ];
+    for (args, named) in cases {
+        let dir = tempfile::tempdir().unwrap();
+        let out = pt(args, dir.path());
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains(named),
+            "{args:?} should name {named}: {stderr}"
+        );
+        assert_eq!(files_in(dir.path()), 0, "{args:?} left a file behind");
+    }
+    // The valid choices are listed too.
+    let dir = tempfile::tempdir().unwrap();
+    let stderr = String::from_utf8(pt(&["render", "--scene", "nope"], dir.path()).stderr).unwrap();
+    assert!(stderr.contains("cornell") && stderr.contains("glossy-lights"));
+}
