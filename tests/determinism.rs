@@ -43,7 +43,7 @@ fn one_and_two_threads_give_identical_images() {
     assert_eq!(one.stats.rays, two.stats.rays);
     // The image is not trivially constant: the test could fail.
     let px = &one.film.pixels;
-    assert!(px.iter().any(|p| p.mean[0] != px[0].mean[0]));
+    assert!(px.iter().any(|p| p.mean()[0] != px[0].mean()[0]));
 }
 
 #[test]

@@ -15,6 +15,7 @@ pub mod bvh;
 pub mod camera;
 pub mod color;
 pub mod distribution;
+pub mod estimate;
 pub mod film;
 pub mod frame;
 pub mod image_io;
@@ -35,6 +36,7 @@ pub mod sky;
 pub mod stats;
 
 pub use color::Rgb;
+pub use estimate::Estimate;
 pub use glam;
 pub use integrator::Integrator;
 pub use ray::Ray;
