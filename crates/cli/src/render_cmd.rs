@@ -3,8 +3,9 @@
 use crate::error::{CliError, usage};
 use crate::report::{Stats, progress_bar};
 use crate::scenes;
-use crate::stages::{self, AovArg, StageOptions};
+use crate::stages::{self, AovArg, HeuristicArg, LightSelectArg, StageOptions};
 use clap::Args;
+use mc_estimator::Strategy;
 use pt_core::image_io::{Format, RgbImage, write_atomically};
 use pt_core::render::RenderSettings;
 use std::path::PathBuf;
@@ -49,6 +50,18 @@ pub struct RenderArgs {
     /// Debug stage: which surface property to show.
     #[arg(long, value_enum, default_value_t = AovArg::Albedo)]
     pub aov: AovArg,
+    /// mc-estimator: the estimator of reflected direct light.
+    #[arg(long, default_value = "mis", value_parser = clap::builder::PossibleValuesParser::new(Strategy::NAMES))]
+    pub strategy: String,
+    /// mc-estimator: how light-sampling strategies choose a light.
+    #[arg(long, value_enum, default_value_t = LightSelectArg::Power)]
+    pub light_select: LightSelectArg,
+    /// mc-estimator: the MIS heuristic.
+    #[arg(long, value_enum, default_value_t = HeuristicArg::Power)]
+    pub heuristic: HeuristicArg,
+    /// mc-estimator: estimator samples per camera sample.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    pub estimator_samples: u32,
 }
 
 /// Runs `pt render`.
@@ -76,8 +89,16 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("out/{}-{}.png", scene.name, stage)));
     Format::from_path(&out).map_err(|e| usage(e.to_string()))?;
+    let strategy = Strategy::from_name(
+        &args.strategy,
+        args.light_select.into(),
+        args.heuristic.into(),
+    )
+    .expect("clap admits only strategy names");
     let options = StageOptions {
         aov: args.aov.into(),
+        strategy,
+        estimator_samples: args.estimator_samples,
         max_depth,
     };
 

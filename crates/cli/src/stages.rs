@@ -6,7 +6,9 @@
 
 use crate::error::{CliError, usage};
 use clap::ValueEnum;
+use mc_estimator::{DirectLighting, Heuristic, Strategy};
 use pt_core::integrator::{Aov, DebugIntegrator};
+use pt_core::light::LightSelect;
 use pt_core::render::{self, Render, RenderSettings};
 use pt_core::{Integrator, Scene};
 
@@ -21,11 +23,18 @@ pub struct StageInfo {
 }
 
 /// Every stage, in lecture order; the last is the default of `pt render`.
-pub const STAGES: &[StageInfo] = &[StageInfo {
-    name: "debug",
-    lecture: None,
-    about: "no light transport: shows normals, albedo or distance of the first hit (--aov)",
-}];
+pub const STAGES: &[StageInfo] = &[
+    StageInfo {
+        name: "debug",
+        lecture: None,
+        about: "no light transport: shows normals, albedo or distance of the first hit (--aov)",
+    },
+    StageInfo {
+        name: "mc-estimator",
+        lecture: Some("lectures/01-mc-estimator.md"),
+        about: "direct light by one Monte Carlo estimator of the reflection equation (--strategy)",
+    },
+];
 
 /// Prints the stages in lecture order.
 pub fn print_list() {
@@ -61,13 +70,65 @@ impl From<AovArg> for Aov {
     }
 }
 
+/// Light selection on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum LightSelectArg {
+    /// Every light equally likely.
+    Uniform,
+    /// Proportional to emitted power.
+    Power,
+}
+
+impl From<LightSelectArg> for LightSelect {
+    fn from(a: LightSelectArg) -> LightSelect {
+        match a {
+            LightSelectArg::Uniform => LightSelect::Uniform,
+            LightSelectArg::Power => LightSelect::Power,
+        }
+    }
+}
+
+/// MIS heuristics on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum HeuristicArg {
+    /// `p / (p + q)`.
+    Balance,
+    /// `p^2 / (p^2 + q^2)`.
+    Power,
+}
+
+impl From<HeuristicArg> for Heuristic {
+    fn from(a: HeuristicArg) -> Heuristic {
+        match a {
+            HeuristicArg::Balance => Heuristic::Balance,
+            HeuristicArg::Power => Heuristic::Power,
+        }
+    }
+}
+
 /// Stage options, as given on the command line.
 #[derive(Clone, Copy, Debug)]
 pub struct StageOptions {
     /// The debug AOV.
     pub aov: Aov,
+    /// The mc-estimator strategy.
+    pub strategy: Strategy,
+    /// Estimator samples per camera sample (mc-estimator).
+    pub estimator_samples: u32,
     /// Maximum number of bounces.
     pub max_depth: u32,
+}
+
+impl Default for StageOptions {
+    /// The command line's defaults.
+    fn default() -> Self {
+        StageOptions {
+            aov: Aov::Albedo,
+            strategy: Strategy::Mis(LightSelect::Power, Heuristic::Power),
+            estimator_samples: 1,
+            max_depth: 8,
+        }
+    }
 }
 
 /// Checks that `name` is a stage.
@@ -99,6 +160,14 @@ pub fn render(
             settings,
             progress,
         )),
+        "mc-estimator" => {
+            check_strategy_fits(options.strategy, scene)?;
+            let integrator = DirectLighting {
+                strategy: options.strategy,
+                samples: options.estimator_samples,
+            };
+            Ok(with(integrator, scene, settings, progress))
+        }
         other => Err(usage(format!("stage '{other}' cannot render"))),
     }
 }
@@ -112,4 +181,18 @@ fn with<I: Integrator>(
     integrator.prepare(scene, settings);
     let r = render::render(scene, &integrator, settings, progress);
     (r, integrator.name())
+}
+
+/// Refuses strategies that cannot estimate the scene's lighting.
+fn check_strategy_fits(strategy: Strategy, scene: &Scene) -> Result<(), CliError> {
+    let f = &scene.features;
+    if strategy == Strategy::Env && (!f.environment || f.light_count > 1) {
+        return Err(usage(format!(
+            "strategy 'env' estimates light from an environment alone, but scene '{}' has {} environment and {} other lights; use light-area, light-solid-angle or mis",
+            scene.name,
+            if f.environment { "an" } else { "no" },
+            f.light_count - usize::from(f.environment)
+        )));
+    }
+    Ok(())
 }

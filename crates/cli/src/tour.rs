@@ -4,9 +4,11 @@ use crate::error::CliError;
 use crate::report::{Stats, progress_bar};
 use crate::stages::{self, StageOptions};
 use clap::Args;
+use mc_estimator::{Heuristic, Strategy};
 use pt_core::builtin::SCENES;
 use pt_core::image_io::{RgbImage, write_atomically};
 use pt_core::integrator::Aov;
+use pt_core::light::LightSelect;
 use pt_core::render::RenderSettings;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -53,10 +55,26 @@ fn entries() -> Vec<Entry> {
                 stage: "debug",
                 variant: aov.name().to_string(),
                 scene,
-                options: StageOptions { aov, max_depth: 0 },
+                options: StageOptions {
+                    aov,
+                    ..StageOptions::default()
+                },
                 spp: 4,
             });
         }
+    }
+    for (scene, _) in SCENES {
+        let strategy = Strategy::Mis(LightSelect::Power, Heuristic::Power);
+        v.push(Entry {
+            stage: "mc-estimator",
+            variant: strategy.name().to_string(),
+            scene,
+            options: StageOptions {
+                strategy,
+                ..StageOptions::default()
+            },
+            spp: 16,
+        });
     }
     v
 }

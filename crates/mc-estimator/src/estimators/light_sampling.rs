@@ -1,0 +1,51 @@
+//! Sampling the lights: pick one light, then a point on it.
+
+use crate::shading::ShadingPoint;
+use pt_core::light::{LightSample, LightSampling, LightSelect};
+use pt_core::{Rgb, Sampler, Scene};
+
+/// The contribution `fr Li |cos| ` of a light sample if it is unoccluded (before dividing by
+/// any density), or black.
+pub(crate) fn unoccluded_contribution(scene: &Scene, sp: &ShadingPoint, ls: &LightSample) -> Rgb {
+    let f = sp.bsdf.eval(sp.wo, ls.wi);
+    if f.is_black() || ls.li.is_black() {
+        return Rgb::BLACK;
+    }
+    let shadow = match &ls.point {
+        Some(point) => sp.hit.spawn_ray_to(point),
+        None => sp.hit.spawn_ray(ls.wi),
+    };
+    if scene.occluded(&shadow) {
+        return Rgb::BLACK;
+    }
+    f * ls.li * sp.abs_cos(ls.wi)
+}
+
+// ANCHOR: light_estimator
+/// Light sampling: choose light `k` with probability `P(k)` (uniform or by power), then a
+/// point `p'` on it by area (`how = Area`), or a direction in the cone a sphere subtends
+/// (`how = SolidAngle`). In the area form
+///
+/// ```text
+/// Lr ≈ fr(wo, wi) Le(p') G(p, p') / (P(k) p_A(p')),   G = V cos(theta) cos(theta') / |p - p'|^2
+/// ```
+///
+/// which is the solid-angle estimate `fr Le |cos(theta)| / (P(k) p_w(wi))` with
+/// `p_w = p_A |p - p'|^2 / |cos(theta')|` ([`pt_core::sampling::area_to_solid_angle`]).
+/// Point lights are exact: `Le G / p_A` becomes `I / |p - p'|^2`.
+pub fn light_sampling(
+    scene: &Scene,
+    sp: &ShadingPoint,
+    select: LightSelect,
+    how: LightSampling,
+    sampler: &mut Sampler,
+) -> Rgb {
+    let Some((k, pmf, _)) = scene.select_light(sampler.next_1d(), select) else {
+        return Rgb::BLACK;
+    };
+    let Some(ls) = scene.sample_light(k, sp.hit.p, sampler.next_2d(), how) else {
+        return Rgb::BLACK;
+    };
+    unoccluded_contribution(scene, sp, &ls) / (pmf * ls.pdf)
+}
+// ANCHOR_END: light_estimator
