@@ -78,8 +78,8 @@ fn compare_reports_metrics_as_json() {
     let dir = tempfile::tempdir().unwrap();
     for (name, aov) in [("a.pfm", "albedo"), ("b.pfm", "normals")] {
         let args = [
-            "render", "--scene", "furnace", "--spp", "1", "--width", "8", "--height", "8", "--aov",
-            aov, "--out", name,
+            "render", "--stage", "debug", "--scene", "furnace", "--spp", "1", "--width", "8",
+            "--height", "8", "--aov", aov, "--out", name,
         ];
         assert!(pt(&args, dir.path()).status.success());
     }
