@@ -15,3 +15,31 @@ fn albedo_of_every_builtin_scene() {
         insta::assert_binary_snapshot!(&format!("albedo-{name}.png"), png_bytes(&r));
     }
 }
+
+/// Every mc-estimator strategy on `plane-light` (64x64, 16 spp): the noise pattern of each
+/// estimator is part of the picture.
+#[test]
+fn mc_estimator_strategies_on_plane_light() {
+    use mc_estimator::{DirectLighting, Heuristic, Strategy};
+    use pt_core::light::LightSelect;
+    let scene = builtin::plane_light();
+    for name in Strategy::NAMES {
+        if name == "env" {
+            continue; // plane-light has no environment
+        }
+        let strategy = Strategy::from_name(name, LightSelect::Power, Heuristic::Power)
+            .expect("listed names parse");
+        let r = render_with(
+            &scene,
+            &DirectLighting {
+                strategy,
+                samples: 1,
+            },
+            64,
+            64,
+            16,
+            0,
+        );
+        insta::assert_binary_snapshot!(&format!("plane-light-{name}.png"), png_bytes(&r));
+    }
+}

@@ -40,6 +40,10 @@ pub const SCENES: &[(&str, &str)] = &[
         "glossy-lights",
         "Veach's MIS scene: four glossy plates of increasing roughness, four sphere lights of increasing size",
     ),
+    (
+        "many-lights",
+        "one bright light among 24 dim ones over a diffuse floor: light selection by power vs uniform",
+    ),
 ];
 
 /// The built-in scene `name`, or `None` if there is none of that name.
@@ -52,6 +56,7 @@ pub fn load(name: &str) -> Option<Scene> {
         "whitted" => whitted(),
         "env-sun" => env_sun(),
         "glossy-lights" => glossy_lights(),
+        "many-lights" => many_lights(),
         _ => return None,
     })
 }
@@ -412,6 +417,57 @@ pub fn glossy_lights() -> Scene {
             (e2, e1)
         };
         b.shape(Shape::Parallelogram { p0, e1, e2 }, plate, None);
+    }
+    b.build()
+}
+
+/// A diffuse floor and back wall lit by one bright square light and a 6 x 4 grid of dim
+/// ones (each 1/200 of its power): choosing lights by power puts almost every sample where
+/// the light is.
+pub fn many_lights() -> Scene {
+    let mut b = SceneBuilder::new(
+        "many-lights",
+        look_at([0.0, 3.0, 6.0], [0.0, 0.3, 0.0], 50.0),
+    );
+    b.defaults(RenderDefaults {
+        width: 192,
+        height: 128,
+        spp: 64,
+        max_depth: 8,
+    });
+    let floor = b.material(Material::diffuse(Rgb::splat(0.6)));
+    let lamp = b.material(Material::diffuse(Rgb::BLACK));
+    b.shape(
+        rect([-6.0, 0.0, -4.0], [0.0, 0.0, 8.0], [12.0, 0.0, 0.0]),
+        floor,
+        None,
+    );
+    b.shape(
+        rect([-6.0, 0.0, -4.0], [12.0, 0.0, 0.0], [0.0, 6.0, 0.0]),
+        floor,
+        None,
+    );
+    let down = |x: f32, z: f32, half: f32, le: Rgb| {
+        (
+            rect(
+                [x - half, 2.0, z - half],
+                [2.0 * half, 0.0, 0.0],
+                [0.0, 0.0, 2.0 * half],
+            ),
+            Emission {
+                le,
+                two_sided: false,
+            },
+        )
+    };
+    let (bright, e) = down(1.5, 0.5, 0.2, Rgb::new(150.0, 135.0, 112.0));
+    b.shape(bright, lamp, Some(e));
+    for i in 0..6 {
+        for j in 0..4 {
+            let (x, z) = (-4.5 + 1.8 * i as f32, -3.0 + 1.8 * j as f32);
+            let (dim, e) = down(x, z, 0.2, Rgb::new(0.75, 0.675, 0.56));
+            b.shape(dim, lamp, Some(e));
+        }
     }
     b.build()
 }
