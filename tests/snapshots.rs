@@ -43,3 +43,30 @@ fn mc_estimator_strategies_on_plane_light() {
         insta::assert_binary_snapshot!(&format!("plane-light-{name}.png"), png_bytes(&r));
     }
 }
+
+/// Whitted's depth sequence (64x64, 4 spp): mirrors and glass at depth 1, 2, 3 and 10, and
+/// the `whitted` scene at depth 10.
+#[test]
+fn whitted_depth_sequence() {
+    use whitted::{GlassMode, Whitted};
+    let runs = [
+        ("mirrors", [1, 2, 3, 10].as_slice()),
+        ("glass", &[1, 2, 3, 10]),
+        ("whitted", &[10]),
+    ];
+    for (name, depths) in runs {
+        let scene = builtin::load(name).expect("listed scenes exist");
+        for &max_depth in depths {
+            let w = Whitted {
+                max_depth,
+                light_samples: 1,
+                glass: GlassMode::Both,
+            };
+            let r = render_with(&scene, &w, 64, 64, 4, 0);
+            insta::assert_binary_snapshot!(
+                &format!("whitted-{name}-d{max_depth}.png"),
+                png_bytes(&r)
+            );
+        }
+    }
+}

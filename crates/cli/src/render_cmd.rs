@@ -3,7 +3,7 @@
 use crate::error::{CliError, usage};
 use crate::report::{Stats, progress_bar};
 use crate::scenes;
-use crate::stages::{self, AovArg, HeuristicArg, LightSelectArg, StageOptions};
+use crate::stages::{self, AovArg, GlassArg, HeuristicArg, LightSelectArg, StageOptions};
 use clap::Args;
 use mc_estimator::Strategy;
 use pt_core::image_io::{Format, RgbImage, write_atomically};
@@ -62,6 +62,12 @@ pub struct RenderArgs {
     /// mc-estimator: estimator samples per camera sample.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
     pub estimator_samples: u32,
+    /// whitted: light samples per diffuse or glossy hit.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    pub light_samples: u32,
+    /// whitted: trace both glass branches, or one chosen by Fresnel probability.
+    #[arg(long, value_enum, default_value_t = GlassArg::Both)]
+    pub glass: GlassArg,
 }
 
 /// Runs `pt render`.
@@ -100,6 +106,8 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
         strategy,
         estimator_samples: args.estimator_samples,
         max_depth,
+        light_samples: args.light_samples,
+        glass: args.glass.into(),
     };
 
     let bar = progress_bar(&format!("{stage} {}", scene.name));

@@ -11,6 +11,7 @@ use pt_core::integrator::{Aov, DebugIntegrator};
 use pt_core::light::LightSelect;
 use pt_core::render::{self, Render, RenderSettings};
 use pt_core::{Integrator, Scene};
+use whitted::{GlassMode, Whitted};
 
 /// One stage of the lecture.
 pub struct StageInfo {
@@ -33,6 +34,11 @@ pub const STAGES: &[StageInfo] = &[
         name: "mc-estimator",
         lecture: Some("lectures/01-mc-estimator.md"),
         about: "direct light by one Monte Carlo estimator of the reflection equation (--strategy)",
+    },
+    StageInfo {
+        name: "whitted",
+        lecture: Some("lectures/02-whitted.md"),
+        about: "Whitted's recursive ray tracer: mirrors and glass recurse to --max-depth (--glass)",
     },
 ];
 
@@ -106,6 +112,24 @@ impl From<HeuristicArg> for Heuristic {
     }
 }
 
+/// Glass branching on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum GlassArg {
+    /// Trace reflection and refraction, weighted by Fresnel.
+    Both,
+    /// Trace one of them, chosen by Fresnel probability.
+    Stochastic,
+}
+
+impl From<GlassArg> for GlassMode {
+    fn from(a: GlassArg) -> GlassMode {
+        match a {
+            GlassArg::Both => GlassMode::Both,
+            GlassArg::Stochastic => GlassMode::Stochastic,
+        }
+    }
+}
+
 /// Stage options, as given on the command line.
 #[derive(Clone, Copy, Debug)]
 pub struct StageOptions {
@@ -117,6 +141,10 @@ pub struct StageOptions {
     pub estimator_samples: u32,
     /// Maximum number of bounces.
     pub max_depth: u32,
+    /// Light samples per diffuse hit (whitted).
+    pub light_samples: u32,
+    /// Glass branching (whitted).
+    pub glass: GlassMode,
 }
 
 impl Default for StageOptions {
@@ -127,6 +155,8 @@ impl Default for StageOptions {
             strategy: Strategy::Mis(LightSelect::Power, Heuristic::Power),
             estimator_samples: 1,
             max_depth: 8,
+            light_samples: 1,
+            glass: GlassMode::Both,
         }
     }
 }
@@ -165,6 +195,14 @@ pub fn render(
             let integrator = DirectLighting {
                 strategy: options.strategy,
                 samples: options.estimator_samples,
+            };
+            Ok(with(integrator, scene, settings, progress))
+        }
+        "whitted" => {
+            let integrator = Whitted {
+                max_depth: options.max_depth,
+                light_samples: options.light_samples,
+                glass: options.glass,
             };
             Ok(with(integrator, scene, settings, progress))
         }

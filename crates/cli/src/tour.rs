@@ -76,6 +76,19 @@ fn entries() -> Vec<Entry> {
             spp: 16,
         });
     }
+    for (scene, max_depth) in [("mirrors", 10), ("glass", 10), ("whitted", 10)] {
+        v.push(Entry {
+            stage: "whitted",
+            variant: format!("d{max_depth}"),
+            scene,
+            options: StageOptions {
+                max_depth,
+                light_samples: 4,
+                ..StageOptions::default()
+            },
+            spp: 8,
+        });
+    }
     v
 }
 

@@ -41,6 +41,14 @@ pub const SCENES: &[(&str, &str)] = &[
         "Veach's MIS scene: four glossy plates of increasing roughness, four sphere lights of increasing size",
     ),
     (
+        "mirrors",
+        "three mirror spheres reflecting each other over a checkerboard: the Whitted depth sequence",
+    ),
+    (
+        "glass",
+        "a glass sphere and a glass slab before a checkerboard wall: refraction and internal reflection by depth",
+    ),
+    (
         "many-lights",
         "one bright light among 24 dim ones over a diffuse floor: light selection by power vs uniform",
     ),
@@ -56,6 +64,8 @@ pub fn load(name: &str) -> Option<Scene> {
         "whitted" => whitted(),
         "env-sun" => env_sun(),
         "glossy-lights" => glossy_lights(),
+        "mirrors" => mirrors(),
+        "glass" => glass(),
         "many-lights" => many_lights(),
         _ => return None,
     })
@@ -266,23 +276,11 @@ pub fn whitted() -> Scene {
         spp: 16,
         max_depth: 10,
     });
-    let checker = b.material(Material::Diffuse {
-        albedo: Texture::Checker {
-            a: Rgb::new(0.8, 0.1, 0.05),
-            b: Rgb::new(0.85, 0.75, 0.1),
-            scale: 8.0,
-        },
-        two_sided: false,
-    });
+    whitted_stage(&mut b);
     let glass = b.material(Material::Dielectric { eta: 1.5 });
     let mirror = b.material(Material::Mirror {
         reflectance: Rgb::splat(0.9),
     });
-    b.shape(
-        rect([-4.0, 0.0, -4.0], [0.0, 0.0, 8.0], [8.0, 0.0, 0.0]),
-        checker,
-        None,
-    );
     b.shape(
         Shape::Sphere {
             center: Vec3::new(0.5, 1.0, 0.8),
@@ -299,10 +297,6 @@ pub fn whitted() -> Scene {
         mirror,
         None,
     );
-    b.point_light(Vec3::new(2.0, 5.0, 3.0), Rgb::splat(30.0));
-    b.environment(Environment::Constant {
-        le: Rgb::new(0.25, 0.4, 0.65),
-    });
     b.build()
 }
 
@@ -418,6 +412,125 @@ pub fn glossy_lights() -> Scene {
         };
         b.shape(Shape::Parallelogram { p0, e1, e2 }, plate, None);
     }
+    b.build()
+}
+
+/// The checkerboard floor, point light and sky of the Whitted scenes.
+fn whitted_stage(b: &mut SceneBuilder) {
+    let checker = b.material(Material::Diffuse {
+        albedo: Texture::Checker {
+            a: Rgb::new(0.8, 0.1, 0.05),
+            b: Rgb::new(0.85, 0.75, 0.1),
+            scale: 8.0,
+        },
+        two_sided: false,
+    });
+    b.shape(
+        rect([-4.0, 0.0, -4.0], [0.0, 0.0, 8.0], [8.0, 0.0, 0.0]),
+        checker,
+        None,
+    );
+    b.point_light(Vec3::new(2.0, 5.0, 3.0), Rgb::splat(60.0));
+    b.environment(Environment::Constant {
+        le: Rgb::new(0.25, 0.4, 0.65),
+    });
+}
+
+/// Three nearly touching mirror spheres between a checkerboard wall and two coloured balls:
+/// every extra depth adds a generation of reflections of reflections.
+pub fn mirrors() -> Scene {
+    let mut b = SceneBuilder::new("mirrors", look_at([0.0, 1.4, 4.0], [0.0, 0.6, 0.0], 45.0));
+    b.defaults(RenderDefaults {
+        width: 256,
+        height: 192,
+        spp: 16,
+        max_depth: 10,
+    });
+    whitted_stage(&mut b);
+    let wall = b.material(Material::Diffuse {
+        albedo: Texture::Checker {
+            a: Rgb::splat(0.85),
+            b: Rgb::splat(0.1),
+            scale: 10.0,
+        },
+        two_sided: false,
+    });
+    b.shape(
+        rect([-4.0, 0.0, -1.8], [8.0, 0.0, 0.0], [0.0, 5.0, 0.0]),
+        wall,
+        None,
+    );
+    let mirror = b.material(Material::Mirror {
+        reflectance: Rgb::splat(0.85),
+    });
+    for k in 0..3 {
+        let a = 2.0 * std::f32::consts::PI * k as f32 / 3.0 + 0.3;
+        b.shape(
+            Shape::Sphere {
+                center: Vec3::new(0.62 * a.cos(), 0.5, 0.62 * a.sin()),
+                radius: 0.5,
+            },
+            mirror,
+            None,
+        );
+    }
+    for (x, colour) in [
+        (-1.4f32, Rgb::new(0.8, 0.15, 0.1)),
+        (1.4, Rgb::new(0.1, 0.3, 0.8)),
+    ] {
+        let m = b.material(Material::diffuse(colour));
+        b.shape(
+            Shape::Sphere {
+                center: Vec3::new(x, 0.3, 1.0),
+                radius: 0.3,
+            },
+            m,
+            None,
+        );
+    }
+    b.build()
+}
+
+/// A glass sphere and a tilted glass slab in front of a checkerboard wall: depth 1 shows
+/// only the outer reflection, depth 2 the first view through, depth 3 and on the internal
+/// reflections.
+pub fn glass() -> Scene {
+    let mut b = SceneBuilder::new("glass", look_at([0.0, 1.2, 4.5], [0.0, 0.8, 0.0], 45.0));
+    b.defaults(RenderDefaults {
+        width: 256,
+        height: 192,
+        spp: 16,
+        max_depth: 10,
+    });
+    whitted_stage(&mut b);
+    let checker = b.material(Material::Diffuse {
+        albedo: Texture::Checker {
+            a: Rgb::splat(0.85),
+            b: Rgb::splat(0.1),
+            scale: 10.0,
+        },
+        two_sided: false,
+    });
+    b.shape(
+        rect([-4.0, 0.0, -1.5], [8.0, 0.0, 0.0], [0.0, 5.0, 0.0]),
+        checker,
+        None,
+    );
+    let glass = b.material(Material::Dielectric { eta: 1.5 });
+    b.shape(
+        Shape::Sphere {
+            center: Vec3::new(-0.7, 0.8, 0.5),
+            radius: 0.7,
+        },
+        glass,
+        None,
+    );
+    let slab = Affine3A::from_scale_rotation_translation(
+        Vec3::new(0.5, 0.7, 0.12),
+        Quat::from_rotation_y(-0.5),
+        Vec3::new(0.9, 0.7, 0.4),
+    );
+    add_box(&mut b, slab, glass);
     b.build()
 }
 

@@ -1,0 +1,135 @@
+//! The recursive Whitted integrator.
+
+use mc_estimator::ShadingPoint;
+use mc_estimator::estimators::light_sampling;
+use mc_estimator::pt_core::glam::Vec3;
+use mc_estimator::pt_core::light::{LightSampling, LightSelect};
+use mc_estimator::pt_core::material::Material;
+use mc_estimator::pt_core::optics::{fresnel_dielectric, reflect, refract};
+use mc_estimator::pt_core::{Hit, Integrator, Ray, Rgb, Sampler, Scene};
+
+/// How glass splits a ray between reflection and refraction.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum GlassMode {
+    /// Classic Whitted: trace both branches, weighted by `F` and `1 - F` (deterministic, but
+    /// the number of rays doubles at every glass hit).
+    #[default]
+    Both,
+    /// Trace one branch, chosen with probability `F` (reflection) or `1 - F` (refraction);
+    /// the weights `F / F` and `(1 - F) / (1 - F)` cancel, leaving an unbiased estimate.
+    Stochastic,
+}
+
+/// Whitted's ray tracer.
+///
+/// ```text
+/// L(x, wo) = Le(x, wo) + { R L(x, wr)                                   mirror
+///                        { F L(x, wr) + (1 - F) / eta^2 L(x, wt)          glass
+///                        { (1/M) sum_j fr Le G / p(p'_j)                  otherwise (light sampling)
+/// ```
+///
+/// A ray at recursion depth `> max_depth` returns 0 (the camera ray has depth 0, so
+/// `max_depth = 1` allows one mirror bounce). `1 / eta^2` is the change of radiance across
+/// the boundary (`eta` = index ratio in the direction light travels).
+#[derive(Clone, Copy, Debug)]
+pub struct Whitted {
+    /// The deepest recursion that still returns light.
+    pub max_depth: u32,
+    /// Light samples `M` per diffuse or glossy hit (point lights are exact with one).
+    pub light_samples: u32,
+    /// Glass branching.
+    pub glass: GlassMode,
+}
+
+impl Whitted {
+    // ANCHOR: whitted_trace
+    /// Radiance arriving along `ray`, traced at recursion depth `depth`.
+    pub fn trace(&self, ray: &Ray, scene: &Scene, sampler: &mut Sampler, depth: u32) -> Rgb {
+        if depth > self.max_depth {
+            return Rgb::BLACK;
+        }
+        let Some(hit) = scene.intersect(ray) else {
+            return scene.env_le(ray.d);
+        };
+        let wo = -ray.d.normalize();
+        let le = scene.le(&hit, wo);
+        match *scene.material(&hit) {
+            Material::Mirror { reflectance } => {
+                let wr = reflect(wo, hit.ns);
+                le + reflectance * self.trace(&hit.spawn_ray(wr), scene, sampler, depth + 1)
+            }
+            Material::Dielectric { eta } => le + self.glass(&hit, wo, eta, scene, sampler, depth),
+            _ => {
+                let sp = ShadingPoint::new(scene, hit, wo);
+                let mut lr = Rgb::BLACK;
+                for _ in 0..self.light_samples {
+                    lr += light_sampling(
+                        scene,
+                        &sp,
+                        LightSelect::Power,
+                        LightSampling::SolidAngle,
+                        sampler,
+                    );
+                }
+                le + lr / self.light_samples.max(1) as f32
+            }
+        }
+    }
+    // ANCHOR_END: whitted_trace
+
+    // ANCHOR: whitted_glass
+    /// Light leaving glass towards `wo`: Fresnel-weighted reflection and refraction.
+    fn glass(
+        &self,
+        hit: &Hit,
+        wo: Vec3,
+        eta: f32,
+        scene: &Scene,
+        sampler: &mut Sampler,
+        depth: u32,
+    ) -> Rgb {
+        // Entering when wo is on the side the normal points to (outside); the normal on wo's
+        // side and the index ratio eta_t / eta_i follow from that.
+        let entering = wo.dot(hit.ns) > 0.0;
+        let (n, eta_rel) = if entering {
+            (hit.ns, eta)
+        } else {
+            (-hit.ns, 1.0 / eta)
+        };
+        let f = fresnel_dielectric(wo.dot(n), eta_rel);
+        let wr = reflect(wo, n);
+        let reflected = |s: &mut Sampler| self.trace(&hit.spawn_ray(wr), scene, s, depth + 1);
+        // Total internal reflection: no transmitted ray, and F = 1.
+        let Some(wt) = refract(wo, n, eta_rel) else {
+            return reflected(sampler);
+        };
+        let transmitted = |s: &mut Sampler| {
+            self.trace(&hit.spawn_ray(wt), scene, s, depth + 1) / (eta_rel * eta_rel)
+        };
+        match self.glass {
+            GlassMode::Both => f * reflected(sampler) + (1.0 - f) * transmitted(sampler),
+            GlassMode::Stochastic => {
+                if sampler.next_1d() < f {
+                    reflected(sampler)
+                } else {
+                    transmitted(sampler)
+                }
+            }
+        }
+    }
+    // ANCHOR_END: whitted_glass
+}
+
+impl Integrator for Whitted {
+    fn name(&self) -> String {
+        let mode = match self.glass {
+            GlassMode::Both => "",
+            GlassMode::Stochastic => "-stochastic",
+        };
+        format!("whitted-d{}{mode}", self.max_depth)
+    }
+
+    fn li(&self, ray: &Ray, scene: &Scene, sampler: &mut Sampler) -> Rgb {
+        self.trace(ray, scene, sampler, 0)
+    }
+}
