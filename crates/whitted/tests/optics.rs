@@ -57,11 +57,12 @@ proptest! {
                 if plane.length() > 1e-3 {
                     prop_assert!(wt.dot(plane.normalize()).abs() < 1e-4);
                 }
-                // Back through the boundary from the other side.
-                if let Some(back) = refract(wt, -n, 1.0 / eta) {
-                    prop_assert!((back - wi).length() < 1e-3, "{back} vs {wi}");
-                } else {
-                    prop_assert!(false, "the reverse path must exist");
+                // Back through the boundary from the other side. A grazing wi puts wt at the
+                // critical angle, where f32 rounding can tip the reverse into total internal
+                // reflection: check where cos_i > 1e-2.
+                if cos_i > 1e-2 {
+                    let back = refract(wt, -n, 1.0 / eta);
+                    prop_assert!(back.is_some_and(|b| (b - wi).length() < 1e-3), "{back:?} vs {wi}");
                 }
             }
             None => prop_assert!(sin_t > 1.0 - 1e-5, "no direction although sin_t = {sin_t}"),
