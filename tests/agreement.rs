@@ -37,3 +37,41 @@ fn whitted_agrees_with_direct_lighting_without_specular_surfaces() {
         assert!(ag.mean_z < 4.0, "{}: {ag:?}", scene.name);
     }
 }
+
+/// Stages 3 and 4 on `cornell` at equal max depth (5): Kajiya, direct + indirect, iterative
+/// NEE-only and iterative MIS against a shared reference (iterative MIS, 8192 spp). Per-pixel
+/// Z-test with Sidak correction over the 24x24x3 pixel channels (alpha = 0.01 overall:
+/// critical |z| = 4.45); pass when at least 99% of channels accept; image means within 4
+/// standard errors.
+///
+/// Kajiya gets 8192 spp: where the box is lit only indirectly its estimate is dominated by
+/// rare paths that happen to hit the small light, and at 2048 spp the sample variance misses
+/// them (observed: 19 of 1728 channels rejected, all in such regions; at 32768 spp those
+/// pixels match the reference).
+#[test]
+fn path_tracers_agree_on_cornell() {
+    use iterative_pt::{PathTracer, Sampling};
+    use pt_core::Integrator;
+    use recursive_pt::{DirectIndirect, Kajiya};
+    let scene = builtin::cornell();
+    let (w, h, d) = (24, 24, 5);
+    let reference = render_with(&scene, &PathTracer::new(d, Sampling::Mis), w, h, 8192, 0);
+    let n = (w * h * 3) as f64;
+    let alpha_pixel = 1.0 - (1.0f64 - 0.01).powf(1.0 / n);
+    assert!(
+        (alpha_pixel - 5.8e-6).abs() < 1e-6,
+        "critical value below assumes alpha {alpha_pixel}"
+    );
+    let candidates: [(Box<dyn Integrator>, u32); 4] = [
+        (Box::new(Kajiya { max_depth: d }), 8192),
+        (Box::new(DirectIndirect::new(d)), 512),
+        (Box::new(PathTracer::new(d, Sampling::NeeOnly)), 512),
+        (Box::new(PathTracer::new(d, Sampling::Mis)), 512),
+    ];
+    for (i, spp) in candidates {
+        let r = pt_tests::render_with(&scene, i.as_ref(), w, h, spp, 0);
+        let ag = pt_tests::agreement_at(&r.film, &reference.film, 4.45);
+        assert!(ag.accepted >= 0.99, "{}: {ag:?}", i.name());
+        assert!(ag.mean_z < 4.0, "{}: {ag:?}", i.name());
+    }
+}

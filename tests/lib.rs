@@ -7,7 +7,7 @@ use pt_core::scene::Scene;
 use std::path::Path;
 
 /// Renders `scene` at `width` x `height` with `spp` samples, seed 0, on `threads` threads.
-pub fn render_with<I: Integrator>(
+pub fn render_with<I: Integrator + ?Sized>(
     scene: &Scene,
     integrator: &I,
     width: u32,
@@ -48,6 +48,15 @@ pub struct Agreement {
 /// Compares two films pixel by pixel (Z-test on the means with both variances, alpha = 0.01
 /// two-sided, critical value 2.576) and as a whole (image means).
 pub fn agreement(a: &pt_core::film::Film, b: &pt_core::film::Film) -> Agreement {
+    agreement_at(a, b, 2.576)
+}
+
+/// [`agreement`] with a given critical value of the per-channel two-sided Z-test.
+pub fn agreement_at(
+    a: &pt_core::film::Film,
+    b: &pt_core::film::Film,
+    critical_z: f64,
+) -> Agreement {
     let mut accepted = 0usize;
     let mut total = 0usize;
     for (pa, pb) in a.pixels.iter().zip(&b.pixels) {
@@ -56,7 +65,7 @@ pub fn agreement(a: &pt_core::film::Film, b: &pt_core::film::Film) -> Agreement 
             let se = (ea.variance_of_mean() + eb.variance_of_mean()).sqrt();
             let d = (ea.mean - eb.mean).abs();
             total += 1;
-            if d <= 2.576 * se || d < 1e-9 {
+            if d <= critical_z * se || d < 1e-9 {
                 accepted += 1;
             }
         }

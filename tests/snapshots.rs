@@ -70,3 +70,24 @@ fn whitted_depth_sequence() {
         }
     }
 }
+
+/// Stages 3 and 4 on `cornell` (64x64, 16 spp, max depth 5): Kajiya, direct + indirect, and
+/// the path loop with MIS, NEE only and BSDF only.
+#[test]
+fn path_tracers_on_cornell() {
+    use iterative_pt::{PathTracer, Sampling};
+    use pt_core::Integrator;
+    use recursive_pt::{DirectIndirect, Kajiya};
+    let scene = builtin::cornell();
+    let integrators: [Box<dyn Integrator>; 5] = [
+        Box::new(Kajiya { max_depth: 5 }),
+        Box::new(DirectIndirect::new(5)),
+        Box::new(PathTracer::new(5, Sampling::Mis)),
+        Box::new(PathTracer::new(5, Sampling::NeeOnly)),
+        Box::new(PathTracer::new(5, Sampling::BsdfOnly)),
+    ];
+    for i in integrators {
+        let r = render_with(&scene, i.as_ref(), 64, 64, 16, 0);
+        insta::assert_binary_snapshot!(&format!("cornell-{}.png", i.name()), png_bytes(&r));
+    }
+}

@@ -3,7 +3,10 @@
 use crate::error::{CliError, usage};
 use crate::report::{Stats, progress_bar};
 use crate::scenes;
-use crate::stages::{self, AovArg, GlassArg, HeuristicArg, LightSelectArg, StageOptions};
+use crate::stages::{
+    self, AovArg, EmissionArg, GlassArg, HeuristicArg, LightSelectArg, RecursiveArg, SamplingArg,
+    StageOptions,
+};
 use clap::Args;
 use mc_estimator::Strategy;
 use pt_core::image_io::{Format, RgbImage, write_atomically};
@@ -16,7 +19,8 @@ pub struct RenderArgs {
     /// Stage to render with (see `pt stages`); default: the most advanced stage.
     #[arg(long)]
     pub stage: Option<String>,
-    /// Built-in scene name (see `pt scenes`).
+    /// Built-in scene name, optionally with parameters (`furnace-closed:albedo=0.9`; see
+    /// `pt scenes`).
     #[arg(long, default_value = "cornell")]
     pub scene: String,
     /// Samples per pixel (default: the scene's).
@@ -68,6 +72,15 @@ pub struct RenderArgs {
     /// whitted: trace both glass branches, or one chosen by Fresnel probability.
     #[arg(long, value_enum, default_value_t = GlassArg::Both)]
     pub glass: GlassArg,
+    /// recursive-pt: which recursive path tracer.
+    #[arg(long, value_enum, default_value_t = RecursiveArg::DirectIndirect)]
+    pub integrator: RecursiveArg,
+    /// recursive-pt direct-indirect: when indirect rays count emission.
+    #[arg(long, value_enum, default_value_t = EmissionArg::CameraAndSpecular)]
+    pub emission: EmissionArg,
+    /// iterative-pt: the estimators the path loop combines.
+    #[arg(long, value_enum, default_value_t = SamplingArg::Mis)]
+    pub sampling: SamplingArg,
 }
 
 /// Runs `pt render`.
@@ -108,6 +121,9 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
         max_depth,
         light_samples: args.light_samples,
         glass: args.glass.into(),
+        recursive: args.integrator,
+        emission: args.emission.into(),
+        sampling: args.sampling.into(),
     };
 
     let bar = progress_bar(&format!("{stage} {}", scene.name));

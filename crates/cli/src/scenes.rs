@@ -10,15 +10,10 @@ pub fn print_list() {
     for (name, about) in SCENES {
         println!("{name:width$}  {about}");
     }
+    println!("\nParameters: furnace-closed:albedo=A,le=L (defaults 0.5 and 1).");
 }
 
-/// The scene named `arg`: a built-in name.
+/// The scene named by `arg`: a built-in name, with optional `:key=value,...` parameters.
 pub fn load(arg: &str) -> Result<Scene, CliError> {
-    builtin::load(arg).ok_or_else(|| {
-        let names: Vec<&str> = SCENES.iter().map(|(n, _)| *n).collect();
-        usage(format!(
-            "unknown scene '{arg}'; built-in scenes are: {}",
-            names.join(", ")
-        ))
-    })
+    builtin::load(arg).map_err(|e| usage(e.to_string()))
 }

@@ -6,11 +6,13 @@
 
 use crate::error::{CliError, usage};
 use clap::ValueEnum;
+use iterative_pt::{PathTracer, Sampling};
 use mc_estimator::{DirectLighting, Heuristic, Strategy};
 use pt_core::integrator::{Aov, DebugIntegrator};
 use pt_core::light::LightSelect;
 use pt_core::render::{self, Render, RenderSettings};
 use pt_core::{Integrator, Scene};
+use recursive_pt::{DirectIndirect, EmissionRule, Kajiya};
 use whitted::{GlassMode, Whitted};
 
 /// One stage of the lecture.
@@ -39,6 +41,16 @@ pub const STAGES: &[StageInfo] = &[
         name: "whitted",
         lecture: Some("lectures/02-whitted.md"),
         about: "Whitted's recursive ray tracer: mirrors and glass recurse to --max-depth (--glass)",
+    },
+    StageInfo {
+        name: "recursive-pt",
+        lecture: Some("lectures/03-recursive-pt.md"),
+        about: "recursive path tracing: Kajiya, or direct + indirect (--integrator, --emission)",
+    },
+    StageInfo {
+        name: "iterative-pt",
+        lecture: Some("lectures/04-iterative-pt.md"),
+        about: "the path loop with throughput beta: MIS, NEE only or BSDF only (--sampling)",
     },
 ];
 
@@ -130,6 +142,54 @@ impl From<GlassArg> for GlassMode {
     }
 }
 
+/// The two recursive path tracers on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum RecursiveArg {
+    /// BSDF sampling only, emission at every hit.
+    Kajiya,
+    /// Direct light by light sampling at every vertex, indirect by recursion.
+    DirectIndirect,
+}
+
+/// When indirect rays count emission (recursive-pt direct-indirect).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum EmissionArg {
+    /// The lecture's first rule, depth == 0: loses lights seen in mirrors.
+    CameraOnly,
+    /// Camera rays and specular bounces: correct.
+    CameraAndSpecular,
+}
+
+impl From<EmissionArg> for EmissionRule {
+    fn from(a: EmissionArg) -> EmissionRule {
+        match a {
+            EmissionArg::CameraOnly => EmissionRule::CameraOnly,
+            EmissionArg::CameraAndSpecular => EmissionRule::CameraAndSpecular,
+        }
+    }
+}
+
+/// The path loop's estimators on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SamplingArg {
+    /// Light and BSDF sampling combined by MIS (power heuristic).
+    Mis,
+    /// Light sampling only (next-event estimation).
+    Nee,
+    /// BSDF sampling only.
+    Bsdf,
+}
+
+impl From<SamplingArg> for Sampling {
+    fn from(a: SamplingArg) -> Sampling {
+        match a {
+            SamplingArg::Mis => Sampling::Mis,
+            SamplingArg::Nee => Sampling::NeeOnly,
+            SamplingArg::Bsdf => Sampling::BsdfOnly,
+        }
+    }
+}
+
 /// Stage options, as given on the command line.
 #[derive(Clone, Copy, Debug)]
 pub struct StageOptions {
@@ -145,6 +205,12 @@ pub struct StageOptions {
     pub light_samples: u32,
     /// Glass branching (whitted).
     pub glass: GlassMode,
+    /// Which recursive path tracer (recursive-pt).
+    pub recursive: RecursiveArg,
+    /// When indirect rays count emission (recursive-pt).
+    pub emission: EmissionRule,
+    /// Estimators of the path loop (iterative-pt).
+    pub sampling: Sampling,
 }
 
 impl Default for StageOptions {
@@ -157,6 +223,9 @@ impl Default for StageOptions {
             max_depth: 8,
             light_samples: 1,
             glass: GlassMode::Both,
+            recursive: RecursiveArg::DirectIndirect,
+            emission: EmissionRule::CameraAndSpecular,
+            sampling: Sampling::Mis,
         }
     }
 }
@@ -204,6 +273,27 @@ pub fn render(
                 light_samples: options.light_samples,
                 glass: options.glass,
             };
+            Ok(with(integrator, scene, settings, progress))
+        }
+        "recursive-pt" => Ok(match options.recursive {
+            RecursiveArg::Kajiya => with(
+                Kajiya {
+                    max_depth: options.max_depth,
+                },
+                scene,
+                settings,
+                progress,
+            ),
+            RecursiveArg::DirectIndirect => {
+                let integrator = DirectIndirect {
+                    emission: options.emission,
+                    ..DirectIndirect::new(options.max_depth)
+                };
+                with(integrator, scene, settings, progress)
+            }
+        }),
+        "iterative-pt" => {
+            let integrator = PathTracer::new(options.max_depth, options.sampling);
             Ok(with(integrator, scene, settings, progress))
         }
         other => Err(usage(format!("stage '{other}' cannot render"))),

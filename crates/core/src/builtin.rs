@@ -54,12 +54,101 @@ pub const SCENES: &[(&str, &str)] = &[
     ),
 ];
 
-/// The built-in scene `name`, or `None` if there is none of that name.
-pub fn load(name: &str) -> Option<Scene> {
-    Some(match name {
+/// Why a built-in scene specification was refused.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BuiltinError {
+    /// No built-in scene has this name.
+    #[error("unknown scene '{name}'; built-in scenes are: {}", names().join(", "))]
+    UnknownScene {
+        /// The name asked for.
+        name: String,
+    },
+    /// The scene has no such parameter.
+    #[error("scene '{scene}' has no parameter '{key}'{}", if known.is_empty() { " (it takes none)".to_string() } else { format!("; its parameters are: {}", known.join(", ")) })]
+    UnknownParameter {
+        /// The scene.
+        scene: String,
+        /// The parameter asked for.
+        key: String,
+        /// The parameters it has.
+        known: &'static [&'static str],
+    },
+    /// A parameter's value is malformed or out of range.
+    #[error("scene parameter '{key}={value}': {reason}")]
+    BadValue {
+        /// The parameter.
+        key: String,
+        /// Its value as given.
+        value: String,
+        /// What is wrong.
+        reason: String,
+    },
+}
+
+/// The names of the built-in scenes, in listing order.
+pub fn names() -> Vec<&'static str> {
+    SCENES.iter().map(|(n, _)| *n).collect()
+}
+
+/// The built-in scene given by `spec`: a name, optionally followed by parameters as
+/// `name:key=value,key=value` (e.g. `furnace-closed:albedo=0.9,le=2`).
+pub fn load(spec: &str) -> Result<Scene, BuiltinError> {
+    let (name, params) = match spec.split_once(':') {
+        Some((n, p)) => (n, p),
+        None => (spec, ""),
+    };
+    let mut values: Vec<(&str, &str)> = Vec::new();
+    for kv in params.split(',').filter(|kv| !kv.is_empty()) {
+        let (k, v) = kv.split_once('=').ok_or_else(|| BuiltinError::BadValue {
+            key: kv.to_string(),
+            value: String::new(),
+            reason: "expected key=value".into(),
+        })?;
+        values.push((k, v));
+    }
+    let known: &'static [&'static str] = match name {
+        "furnace-closed" => &["albedo", "le"],
+        _ => &[],
+    };
+    if let Some((k, _)) = values.iter().find(|(k, _)| !known.contains(k))
+        && SCENES.iter().any(|(n, _)| *n == name)
+    {
+        return Err(BuiltinError::UnknownParameter {
+            scene: name.to_string(),
+            key: k.to_string(),
+            known,
+        });
+    }
+    let number = |key: &str,
+                  default: f32,
+                  range: std::ops::RangeInclusive<f32>|
+     -> Result<f32, BuiltinError> {
+        let Some((_, v)) = values.iter().find(|(k, _)| *k == key) else {
+            return Ok(default);
+        };
+        let bad = |reason: String| BuiltinError::BadValue {
+            key: key.to_string(),
+            value: v.to_string(),
+            reason,
+        };
+        let x: f32 = v.parse().map_err(|_| bad("not a number".into()))?;
+        if range.contains(&x) {
+            Ok(x)
+        } else {
+            Err(bad(format!(
+                "must lie in [{}, {}]",
+                range.start(),
+                range.end()
+            )))
+        }
+    };
+    Ok(match name {
         "cornell" => cornell(),
         "furnace" => furnace(),
-        "furnace-closed" => furnace_closed(0.5, 1.0),
+        "furnace-closed" => furnace_closed(
+            number("albedo", 0.5, 0.0..=1.0)?,
+            number("le", 1.0, 0.0..=1e6)?,
+        ),
         "plane-light" => plane_light(),
         "whitted" => whitted(),
         "env-sun" => env_sun(),
@@ -67,7 +156,11 @@ pub fn load(name: &str) -> Option<Scene> {
         "mirrors" => mirrors(),
         "glass" => glass(),
         "many-lights" => many_lights(),
-        _ => return None,
+        _ => {
+            return Err(BuiltinError::UnknownScene {
+                name: name.to_string(),
+            });
+        }
     })
 }
 
@@ -597,7 +690,27 @@ mod tests {
             assert!(!s.prims.is_empty());
             assert!(s.features.has_emitters(), "{name} has no light");
         }
-        assert!(load("no-such-scene").is_none());
+        assert!(matches!(
+            load("no-such-scene"),
+            Err(BuiltinError::UnknownScene { .. })
+        ));
+    }
+
+    #[test]
+    fn parameters_are_parsed_and_checked() {
+        assert!(load("furnace-closed:albedo=0.9").is_ok());
+        assert!(matches!(
+            load("furnace-closed:albedo=1.5"),
+            Err(BuiltinError::BadValue { .. })
+        ));
+        assert!(matches!(
+            load("furnace-closed:colour=1"),
+            Err(BuiltinError::UnknownParameter { .. })
+        ));
+        assert!(matches!(
+            load("cornell:x=1"),
+            Err(BuiltinError::UnknownParameter { .. })
+        ));
     }
 
     #[test]

@@ -166,6 +166,10 @@ pub struct BsdfSample {
     pub pdf: f32,
     /// True when `wi` came from a Dirac delta lobe (no density exists: skip MIS and NEE).
     pub delta: bool,
+    /// Relative index of refraction `eta_t / eta_i` crossed by a transmitted `wi` (1 for
+    /// reflection); `weight` includes its `1 / eta^2` radiance factor, which Russian roulette
+    /// divides out.
+    pub eta: f32,
 }
 
 /// A BSDF at one surface point: a lobe in a local shading frame.
@@ -269,6 +273,7 @@ impl Bsdf {
                     weight: albedo,
                     pdf: wi_l.z.abs() * FRAC_1_PI,
                     delta: false,
+                    eta: 1.0,
                 })
             }
             Lobe::Mirror { reflectance } => Some(BsdfSample {
@@ -276,6 +281,7 @@ impl Bsdf {
                 weight: reflectance,
                 pdf: 1.0,
                 delta: true,
+                eta: 1.0,
             }),
             Lobe::Dielectric { eta } => {
                 let f = fresnel_dielectric(wo_l.z, eta);
@@ -285,6 +291,7 @@ impl Bsdf {
                         weight: Rgb::WHITE,
                         pdf: f,
                         delta: true,
+                        eta: 1.0,
                     })
                 } else {
                     // Relative index across the boundary in the direction light travels to wo.
@@ -300,6 +307,7 @@ impl Bsdf {
                         weight: Rgb::splat(1.0 / (eta_rel * eta_rel)),
                         pdf: 1.0 - f,
                         delta: true,
+                        eta: eta_rel,
                     })
                 }
             }
@@ -323,6 +331,7 @@ impl Bsdf {
                     weight,
                     pdf,
                     delta: false,
+                    eta: 1.0,
                 })
             }
         }

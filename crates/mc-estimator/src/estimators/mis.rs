@@ -3,8 +3,12 @@
 use super::light_sampling::unoccluded_contribution;
 use crate::shading::{Seen, ShadingPoint, trace_emission};
 use crate::strategy::Heuristic;
+use pt_core::glam::Vec3;
 use pt_core::light::{LightSampling, LightSelect};
 use pt_core::{Rgb, Sampler, Scene};
+
+/// Light sampling in solid angle, the way MIS uses it.
+const HOW: LightSampling = LightSampling::SolidAngle;
 
 // ANCHOR: mis_estimator
 /// One light sample and one BSDF sample, each weighted by a heuristic `w` (Veach's
@@ -25,29 +29,8 @@ pub fn mis(
     heuristic: Heuristic,
     sampler: &mut Sampler,
 ) -> Rgb {
-    let how = LightSampling::SolidAngle;
-    let mut lr = Rgb::BLACK;
-
-    // Sample a light.
-    let u_select = sampler.next_1d();
-    let u_light = sampler.next_2d();
-    if !sp.bsdf.is_delta()
-        && let Some((k, pmf, _)) = scene.select_light(u_select, select)
-        && let Some(ls) = scene.sample_light(k, sp.hit.p, u_light, how)
-    {
-        let f = unoccluded_contribution(scene, sp, &ls);
-        if !f.is_black() {
-            let p_light = pmf * ls.pdf;
-            let w = if ls.delta {
-                1.0
-            } else {
-                heuristic.weight(p_light, sp.bsdf.pdf(sp.wo, ls.wi))
-            };
-            lr += f * (w / p_light);
-        }
-    }
-
-    // Sample the BSDF.
+    let bsdf_pdf = |wi: Vec3| sp.bsdf.pdf(sp.wo, wi);
+    let lr = light_sample_mis(scene, sp, select, heuristic, bsdf_pdf, sampler);
     let u_lobe = sampler.next_1d();
     let Some(s) = sp.bsdf.sample(sp.wo, u_lobe, sampler.next_2d()) else {
         return lr;
@@ -60,16 +43,68 @@ pub fn mis(
     let w = if s.delta {
         1.0
     } else {
-        let p_light = match seen {
-            Seen::Surface { hit, .. } => hit.light_index().map_or(0.0, |k| {
-                scene.light_select_pmf(k, select) * scene.light_pdf(k, sp.hit.p, &hit, how)
-            }),
-            Seen::Environment { .. } => scene.environment.map_or(0.0, |k| {
-                scene.light_select_pmf(k, select) * scene.env_pdf(s.wi)
-            }),
-        };
-        heuristic.weight(s.pdf, p_light)
+        emission_mis_weight(scene, sp.hit.p, &seen, s.wi, s.pdf, select, heuristic)
     };
     lr + s.weight * le * w
 }
 // ANCHOR_END: mis_estimator
+
+/// The light half of MIS: one light sample weighted against `other_pdf`, the solid-angle
+/// density with which the other strategy (the BSDF, or any direction sampler) would
+/// have produced the same direction: `w_l f / p_l`, `w_l = h(p_l, p_other)`.
+///
+/// Black at delta BSDFs, which light sampling cannot help.
+pub fn light_sample_mis(
+    scene: &Scene,
+    sp: &ShadingPoint,
+    select: LightSelect,
+    heuristic: Heuristic,
+    other_pdf: impl Fn(Vec3) -> f32,
+    sampler: &mut Sampler,
+) -> Rgb {
+    let u_select = sampler.next_1d();
+    let u_light = sampler.next_2d();
+    if sp.bsdf.is_delta() {
+        return Rgb::BLACK;
+    }
+    let Some((k, pmf, _)) = scene.select_light(u_select, select) else {
+        return Rgb::BLACK;
+    };
+    let Some(ls) = scene.sample_light(k, sp.hit.p, u_light, HOW) else {
+        return Rgb::BLACK;
+    };
+    let f = unoccluded_contribution(scene, sp, &ls);
+    if f.is_black() {
+        return Rgb::BLACK;
+    }
+    let p_light = pmf * ls.pdf;
+    let w = if ls.delta {
+        1.0
+    } else {
+        heuristic.weight(p_light, other_pdf(ls.wi))
+    };
+    f * (w / p_light)
+}
+
+/// The BSDF half of MIS: the weight `w_b = h(p_b, p_l)` of emission `seen` along `wi` from
+/// the point `p`, where `p_b` is the density the direction was sampled with and `p_l` the
+/// density with which light sampling would have chosen the same direction.
+pub fn emission_mis_weight(
+    scene: &Scene,
+    p: Vec3,
+    seen: &Seen,
+    wi: Vec3,
+    p_direction: f32,
+    select: LightSelect,
+    heuristic: Heuristic,
+) -> f32 {
+    let p_light = match seen {
+        Seen::Surface { hit, .. } => hit.light_index().map_or(0.0, |k| {
+            scene.light_select_pmf(k, select) * scene.light_pdf(k, p, hit, HOW)
+        }),
+        Seen::Environment { .. } => scene.environment.map_or(0.0, |k| {
+            scene.light_select_pmf(k, select) * scene.env_pdf(wi)
+        }),
+    };
+    heuristic.weight(p_direction, p_light)
+}

@@ -13,4 +13,4 @@ pub use bsdf_sampling::bsdf_sampling;
 pub use environment::environment;
 pub use hemisphere::{cosine_hemisphere, uniform_hemisphere};
 pub use light_sampling::light_sampling;
-pub use mis::mis;
+pub use mis::{emission_mis_weight, light_sample_mis, mis};

@@ -1,0 +1,205 @@
+//! The path loop.
+
+use crate::policy::{
+    BsdfDirections, DirectionSampler, NoRecorder, NoTermination, Recorder, Termination,
+};
+use recursive_pt::mc_estimator::estimators::{emission_mis_weight, light_sample_mis};
+use recursive_pt::mc_estimator::shading::Seen;
+use recursive_pt::mc_estimator::{Heuristic, ShadingPoint};
+use recursive_pt::pt_core::glam::Vec3;
+use recursive_pt::pt_core::light::LightSelect;
+use recursive_pt::pt_core::{Integrator, Ray, Rgb, Sampler, Scene};
+
+/// Which estimators the loop combines at each vertex.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Sampling {
+    /// Light sampling and direction sampling, weighted by the power heuristic.
+    #[default]
+    Mis,
+    /// Light sampling for direct light, emission counted only by camera rays and after
+    /// specular bounces (stage 3's `DirectIndirect`).
+    NeeOnly,
+    /// Direction sampling only, emission counted at every hit (stage 3's `Kajiya`).
+    BsdfOnly,
+}
+
+impl Sampling {
+    /// The command-line name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Sampling::Mis => "mis",
+            Sampling::NeeOnly => "nee",
+            Sampling::BsdfOnly => "bsdf",
+        }
+    }
+}
+
+/// The iterative path tracer:
+///
+/// ```text
+/// L ≈ sum over vertices x_k of beta_k (w_e Le(x_k) + w_l Ld(x_k)),
+/// beta_0 = 1,  beta_{k+1} = beta_k fr(x_k) |cos(theta_k)| / p(w_k)
+/// ```
+///
+/// with MIS weights `w_e` (emission found by the direction sample) and `w_l` (light sample)
+/// chosen by [`Sampling`]. Generic over when to stop (`T`), how to choose directions (`D`) and
+/// what to record (`R`); the defaults reproduce stage 3.
+#[derive(Clone, Copy, Debug)]
+pub struct PathTracer<T = NoTermination, D = BsdfDirections, R = NoRecorder> {
+    /// Longest path kept, in bounces.
+    pub max_depth: u32,
+    /// Estimators combined at each vertex.
+    pub sampling: Sampling,
+    /// Light selection for light sampling.
+    pub select: LightSelect,
+    /// When to stop early.
+    pub termination: T,
+    /// How to continue.
+    pub directions: D,
+    /// What to record.
+    pub recorder: R,
+}
+
+impl PathTracer {
+    /// The stage 4 default: MIS with lights chosen by power, no early termination.
+    pub fn new(max_depth: u32, sampling: Sampling) -> Self {
+        PathTracer {
+            max_depth,
+            sampling,
+            select: LightSelect::Power,
+            termination: NoTermination,
+            directions: BsdfDirections,
+            recorder: NoRecorder,
+        }
+    }
+}
+
+/// The previous vertex as emission weighting needs it: `None` for the camera and after a
+/// specular bounce (emission there must count in full).
+#[derive(Clone, Copy)]
+struct Previous {
+    p: Vec3,
+    pdf: f32,
+}
+
+impl<T: Termination, D: DirectionSampler, R: Recorder> PathTracer<T, D, R> {
+    /// The weight of emission `seen` along `wi` by a path whose previous vertex was `prev`.
+    #[inline]
+    fn emission_weight(&self, scene: &Scene, prev: Option<Previous>, seen: &Seen, wi: Vec3) -> f32 {
+        match (self.sampling, prev) {
+            (Sampling::BsdfOnly, _) | (_, None) => 1.0,
+            (Sampling::NeeOnly, Some(_)) => 0.0,
+            (Sampling::Mis, Some(v)) => {
+                emission_mis_weight(scene, v.p, seen, wi, v.pdf, self.select, Heuristic::Power)
+            }
+        }
+    }
+
+    /// Direct light at `sp` from one light sample, weighted against the direction sampler.
+    #[inline]
+    fn direct(&self, scene: &Scene, sp: &ShadingPoint, sampler: &mut Sampler) -> Rgb {
+        let heuristic = Heuristic::Power;
+        match self.sampling {
+            Sampling::BsdfOnly => Rgb::BLACK,
+            // A zero competing density makes the power heuristic weight 1: plain NEE.
+            Sampling::NeeOnly => {
+                light_sample_mis(scene, sp, self.select, heuristic, |_| 0.0, sampler)
+            }
+            Sampling::Mis => {
+                let directions = &self.directions;
+                light_sample_mis(
+                    scene,
+                    sp,
+                    self.select,
+                    heuristic,
+                    |wi| directions.pdf(sp, wi),
+                    sampler,
+                )
+            }
+        }
+    }
+}
+
+impl<T: Termination, D: DirectionSampler, R: Recorder> Integrator for PathTracer<T, D, R> {
+    fn name(&self) -> String {
+        format!(
+            "path-{}-d{}{}{}",
+            self.sampling.name(),
+            self.max_depth,
+            self.termination.name(),
+            self.directions.name()
+        )
+    }
+
+    // ANCHOR: path_loop
+    fn li(&self, camera_ray: &Ray, scene: &Scene, sampler: &mut Sampler) -> Rgb {
+        let mut l = Rgb::BLACK;
+        let mut beta = Rgb::WHITE;
+        let mut eta_scale = 1.0;
+        let mut ray = *camera_ray;
+        let mut prev: Option<Previous> = None;
+        let mut path = R::Path::default();
+        let mut depth = 0;
+        loop {
+            // Find the next vertex; an escaping path sees the environment.
+            let Some(hit) = scene.intersect(&ray) else {
+                let le = scene.env_le(ray.d);
+                if !le.is_black() {
+                    let w = self.emission_weight(scene, prev, &Seen::Environment { le }, ray.d);
+                    let c = beta * le * w;
+                    self.recorder.radiance(&mut path, c);
+                    l += c;
+                }
+                break;
+            };
+            let wo = -ray.d.normalize();
+
+            // Add emission found by the direction sample (or the camera).
+            let le = scene.le(&hit, wo);
+            if !le.is_black() {
+                let w = self.emission_weight(scene, prev, &Seen::Surface { hit, le }, -wo);
+                let c = beta * le * w;
+                self.recorder.radiance(&mut path, c);
+                l += c;
+            }
+            if depth == self.max_depth {
+                break;
+            }
+
+            // Add direct light by light sampling: beta * Ld.
+            let sp = ShadingPoint::new(scene, hit, wo);
+            let ld = self.direct(scene, &sp, sampler);
+            if !ld.is_black() {
+                let c = beta * ld;
+                self.recorder.radiance(&mut path, c);
+                l += c;
+            }
+
+            // Sample the next direction and update the path throughput.
+            let Some(s) = self.directions.sample(&sp, sampler) else {
+                break;
+            };
+            self.recorder.vertex(&mut path, &sp, &s, beta);
+            beta *= s.weight;
+            eta_scale *= s.eta * s.eta;
+            prev = (!s.delta).then_some(Previous {
+                p: hit.p,
+                pdf: s.pdf,
+            });
+            depth += 1;
+
+            // Possibly terminate the path early.
+            if beta.is_black()
+                || !self
+                    .termination
+                    .survive(depth, &mut beta, eta_scale, sampler)
+            {
+                break;
+            }
+            ray = hit.spawn_ray(s.wi);
+        }
+        self.recorder.finish(path);
+        l
+    }
+    // ANCHOR_END: path_loop
+}

@@ -1,0 +1,101 @@
+//! The three policies the path loop is generic over, with the defaults that reproduce
+//! stage 3.
+
+use recursive_pt::mc_estimator::ShadingPoint;
+use recursive_pt::pt_core::glam::Vec3;
+use recursive_pt::pt_core::material::BsdfSample;
+use recursive_pt::pt_core::{Rgb, Sampler};
+
+/// When to stop a path before `max_depth`.
+pub trait Termination: Sync {
+    /// Decides after the bounce that brought the path to `depth` whether it goes on.
+    ///
+    /// `beta` is the throughput so far (a policy that stops paths at random divides the
+    /// survivors' `beta` by their survival probability); `eta_scale` is the product of the
+    /// squared relative indices crossed, which `beta` contains as `1 / eta^2` factors.
+    fn survive(&self, depth: u32, beta: &mut Rgb, eta_scale: f32, sampler: &mut Sampler) -> bool;
+
+    /// A short name for the integrator's name.
+    fn name(&self) -> String;
+}
+
+/// Never stop early: only `max_depth` ends a path (stage 3's behaviour).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NoTermination;
+
+impl Termination for NoTermination {
+    fn survive(&self, _: u32, _: &mut Rgb, _: f32, _: &mut Sampler) -> bool {
+        true
+    }
+
+    fn name(&self) -> String {
+        String::new()
+    }
+}
+
+/// How to choose the direction in which a path continues.
+pub trait DirectionSampler: Sync {
+    /// Samples the next direction at `sp`; `weight` is `fr |cos| / pdf`.
+    fn sample(&self, sp: &ShadingPoint, sampler: &mut Sampler) -> Option<BsdfSample>;
+
+    /// Density in solid angle with which [`DirectionSampler::sample`] returns `wi` (0 for
+    /// delta lobes): MIS weighs light samples against it.
+    fn pdf(&self, sp: &ShadingPoint, wi: Vec3) -> f32;
+
+    /// A short name for the integrator's name.
+    fn name(&self) -> String;
+}
+
+/// Sample the BSDF (stage 3's behaviour).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct BsdfDirections;
+
+impl DirectionSampler for BsdfDirections {
+    #[inline]
+    fn sample(&self, sp: &ShadingPoint, sampler: &mut Sampler) -> Option<BsdfSample> {
+        let u_lobe = sampler.next_1d();
+        sp.bsdf.sample(sp.wo, u_lobe, sampler.next_2d())
+    }
+
+    #[inline]
+    fn pdf(&self, sp: &ShadingPoint, wi: Vec3) -> f32 {
+        sp.bsdf.pdf(sp.wo, wi)
+    }
+
+    fn name(&self) -> String {
+        String::new()
+    }
+}
+
+/// What to record along a path (path guiding learns from it).
+pub trait Recorder: Sync {
+    /// Per-path state, created empty for every camera sample.
+    type Path: Default;
+
+    /// A vertex chose direction `s` with throughput `beta` (before `s.weight` is applied).
+    fn vertex(&self, path: &mut Self::Path, sp: &ShadingPoint, s: &BsdfSample, beta: Rgb);
+
+    /// `l` was added to the sample's radiance estimate (it arrived through every vertex
+    /// recorded so far).
+    fn radiance(&self, path: &mut Self::Path, l: Rgb);
+
+    /// The path has ended.
+    fn finish(&self, path: Self::Path);
+}
+
+/// Record nothing.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NoRecorder;
+
+impl Recorder for NoRecorder {
+    type Path = ();
+
+    #[inline]
+    fn vertex(&self, _: &mut (), _: &ShadingPoint, _: &BsdfSample, _: Rgb) {}
+
+    #[inline]
+    fn radiance(&self, _: &mut (), _: Rgb) {}
+
+    #[inline]
+    fn finish(&self, _: ()) {}
+}
