@@ -2,8 +2,8 @@
 //!
 //! Geometry ([`shape`], [`bvh`]), the [`camera`], the [`film`] and image files
 //! ([`image_io`]), the seeded [`sampler`], warps ([`sampling`]), materials ([`material`]),
-//! lights ([`light`], [`sky`]), scenes ([`scene`], [`builtin`]), the
-//! [`Integrator`] trait with the debug integrators, and the parallel [`render`]er.
+//! lights ([`light`], [`sky`]), scenes ([`scene`], [`builtin`], files in [`scene_file`]),
+//! the [`Integrator`] trait with the debug integrators, and the parallel [`render`]er.
 //!
 //! Data flows: scene file or built-in name -> [`SceneBuilder`] -> [`Scene`] (with its BVH)
 //! -> an [`Integrator`] called once per sample by [`render::render`] -> [`film::Film`] ->
@@ -31,6 +31,7 @@ pub mod render;
 pub mod sampler;
 pub mod sampling;
 pub mod scene;
+pub mod scene_file;
 pub mod shape;
 pub mod sky;
 pub mod stats;
