@@ -20,7 +20,7 @@ pub struct RenderArgs {
     #[arg(long)]
     pub stage: Option<String>,
     /// Built-in scene name, optionally with parameters (`furnace-closed:albedo=0.9`; see
-    /// `pt scenes`).
+    /// `pt scenes`), or a scene file `FILE.toml`.
     #[arg(long, default_value = "cornell")]
     pub scene: String,
     /// Samples per pixel (default: the scene's).

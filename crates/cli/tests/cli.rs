@@ -138,3 +138,33 @@ fn bad_input_exits_2_names_the_value_and_writes_nothing() {
     let stderr = String::from_utf8(pt(&["render", "--scene", "nope"], dir.path()).stderr).unwrap();
     assert!(stderr.contains("cornell") && stderr.contains("glossy-lights"));
 }
+
+#[test]
+fn scene_files_render_and_their_errors_are_located() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenes = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/cornell.toml");
+    let scenes = scenes.to_str().unwrap();
+    let args = [
+        "render", "--scene", scenes, "--spp", "1", "--width", "8", "--height", "8", "--out",
+        "a.png",
+    ];
+    let out = pt(&args, dir.path());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    std::fs::write(
+        dir.path().join("bad.toml"),
+        "[camera]\nfrom = [0, 0, 1]\nto = [0, 0, 0]\nfov = \"wide\"\n",
+    )
+    .unwrap();
+    let out = pt(
+        &["render", "--scene", "bad.toml", "--out", "b.png"],
+        dir.path(),
+    );
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("bad.toml:4:7"), "{stderr}");
+    assert!(!dir.path().join("b.png").exists());
+}
