@@ -2,7 +2,7 @@
 
 use crate::error::CliError;
 use crate::report::{Stats, progress_bar};
-use crate::stages::{self, StageOptions};
+use crate::stages::{self, RecursiveArg, StageOptions};
 use clap::Args;
 use mc_estimator::{Heuristic, Strategy};
 use pt_core::builtin::SCENES;
@@ -89,6 +89,34 @@ fn entries() -> Vec<Entry> {
             spp: 8,
         });
     }
+    for (scene, recursive) in [
+        ("cornell", RecursiveArg::Kajiya),
+        ("cornell", RecursiveArg::DirectIndirect),
+    ] {
+        v.push(Entry {
+            stage: "recursive-pt",
+            variant: match recursive {
+                RecursiveArg::Kajiya => "kajiya",
+                RecursiveArg::DirectIndirect => "direct-indirect",
+            }
+            .to_string(),
+            scene,
+            options: StageOptions {
+                recursive,
+                ..StageOptions::default()
+            },
+            spp: 16,
+        });
+    }
+    for scene in ["cornell", "glossy-lights", "env-sun", "whitted"] {
+        v.push(Entry {
+            stage: "iterative-pt",
+            variant: "mis".to_string(),
+            scene,
+            options: StageOptions::default(),
+            spp: 16,
+        });
+    }
     v
 }
 
@@ -168,12 +196,12 @@ pub fn run(args: &TourArgs) -> Result<(), CliError> {
 
 fn print_table(rows: &[Row]) {
     println!(
-        "{:8} {:10} {:15} {:>9} {:>12}  file",
+        "{:14} {:16} {:15} {:>9} {:>12}  file",
         "stage", "variant", "scene", "seconds", "samples/s"
     );
     for r in rows {
         println!(
-            "{:8} {:10} {:15} {:>9.3} {:>12.0}  {}",
+            "{:14} {:16} {:15} {:>9.3} {:>12.0}  {}",
             r.stage, r.variant, r.scene, r.seconds, r.samples_per_second, r.file
         );
     }
