@@ -70,9 +70,11 @@ pub fn square_to_uniform_hemisphere_pdf(w: Vec3) -> f32 {
 /// A cosine-weighted direction on the hemisphere around `+z` (Malley's method: a uniform disk
 /// point lifted to the hemisphere): `p(w) = cos(theta) / pi`.
 pub fn square_to_cosine_hemisphere(u: Vec2) -> Vec3 {
+    // EXERCISE: cosine_hemisphere
     let d = square_to_uniform_disk(u);
     let z = (1.0 - d.length_squared()).max(0.0).sqrt();
     Vec3::new(d.x, d.y, z)
+    // EXERCISE_END
 }
 // ANCHOR_END: cosine_hemisphere
 
@@ -108,22 +110,25 @@ pub fn square_to_uniform_triangle(u: Vec2) -> Vec2 {
     }
 }
 
+// ANCHOR: area_to_solid_angle
 /// Converts a density with respect to area at a point `p_light` with unit normal `n_light`,
 /// seen from `p` along the unit direction `wi`, into a density with respect to solid angle:
 /// `p_w = p_A |p - p_light|^2 / |cos(theta_light)|`.
 ///
 /// Returns 0 when the light surface is seen exactly edge-on.
-// ANCHOR: area_to_solid_angle
 pub fn area_to_solid_angle(pdf_area: f32, dist_sq: f32, n_light: Vec3, wi: Vec3) -> f32 {
+    // EXERCISE: area_to_solid_angle
     let cos_light = n_light.dot(wi).abs();
     if cos_light <= 0.0 {
         0.0
     } else {
         pdf_area * dist_sq / cos_light
     }
+    // EXERCISE_END
 }
 // ANCHOR_END: area_to_solid_angle
 
+// ANCHOR: heuristics
 /// The balance heuristic weight of a sample from strategy `f` against strategy `g`
 /// (one sample each): `w_f = p_f / (p_f + p_g)`.
 pub fn balance_heuristic(pdf_f: f32, pdf_g: f32) -> f32 {
@@ -142,6 +147,7 @@ pub fn power_heuristic(pdf_f: f32, pdf_g: f32) -> f32 {
     }
     if f + g <= 0.0 { 0.0 } else { f / (f + g) }
 }
+// ANCHOR_END: heuristics
 
 #[cfg(test)]
 mod tests {

@@ -3,6 +3,7 @@
 use crate::shading::{ShadingPoint, trace_emission};
 use pt_core::{Rgb, Sampler, Scene};
 
+// ANCHOR: bsdf_estimator
 /// BSDF importance sampling, `wi ~ p_bsdf`:
 ///
 /// ```text
@@ -17,3 +18,4 @@ pub fn bsdf_sampling(scene: &Scene, sp: &ShadingPoint, sampler: &mut Sampler) ->
     };
     s.weight * trace_emission(scene, sp, s.wi).le()
 }
+// ANCHOR_END: bsdf_estimator

@@ -4,6 +4,7 @@ use crate::shading::ShadingPoint;
 use pt_core::light::LightSample;
 use pt_core::{Rgb, Sampler, Scene};
 
+// ANCHOR: env_estimator
 /// Environment importance sampling: `wi` drawn from the environment's own piecewise-constant
 /// density (proportional to its radiance times solid angle),
 ///
@@ -29,3 +30,4 @@ pub fn environment(scene: &Scene, sp: &ShadingPoint, sampler: &mut Sampler) -> R
     };
     super::light_sampling::unoccluded_contribution(scene, sp, &ls) / pdf
 }
+// ANCHOR_END: env_estimator
