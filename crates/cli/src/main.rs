@@ -1,10 +1,12 @@
-//! `pt`: render, compare and tour every stage of the lecture.
+//! `pt`: render, compare, make the lectures' figures and tour every stage of the lecture.
 //!
 //! Exit codes: 0 success, 1 failure while working (e.g. a file could not be written),
 //! 2 bad input (unknown scene, stage or option value; malformed scene file).
 
 mod compare;
 mod error;
+mod figures;
+mod plot;
 mod render_cmd;
 mod report;
 mod scenes;
@@ -33,6 +35,9 @@ enum Command {
     Render(render_cmd::RenderArgs),
     /// Compare two images: MSE, relMSE, mean absolute error and both means.
     Compare(compare::CompareArgs),
+    /// Re-create one lecture's figures and tables into OUT/STAGE/ (images, a log-log plot
+    /// of error against samples, table.md).
+    Figures(figures::FiguresArgs),
     /// Render every stage's pictures at a small budget into out/ with an index.html
     /// (the default command).
     Tour(tour::TourArgs),
@@ -54,6 +59,7 @@ fn main() -> ExitCode {
         }
         Command::Render(args) => render_cmd::run(&args),
         Command::Compare(args) => compare::run(&args),
+        Command::Figures(args) => figures::run(&args),
         Command::Tour(args) => tour::run(&args),
     };
     match result {

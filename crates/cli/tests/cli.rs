@@ -138,3 +138,44 @@ fn bad_input_exits_2_names_the_value_and_writes_nothing() {
     let stderr = String::from_utf8(pt(&["render", "--scene", "nope"], dir.path()).stderr).unwrap();
     assert!(stderr.contains("cornell") && stderr.contains("glossy-lights"));
 }
+
+#[test]
+fn figures_writes_the_table_and_the_plot_and_refuses_unknown_stages() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = pt(
+        &["figures", "mc-estimator", "--quick", "--out-dir", "figs"],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stage_dir = dir.path().join("figs/mc-estimator");
+    let table = std::fs::read_to_string(stage_dir.join("table.md")).unwrap();
+    for needle in [
+        "| env-sun | env |",
+        "many-lights",
+        "glossy-lights",
+        "efficiency",
+    ] {
+        assert!(table.contains(needle), "table.md lacks {needle}:\n{table}");
+    }
+    let plot = pt_core::image_io::RgbImage::read(&stage_dir.join("convergence.png")).unwrap();
+    assert!(plot.width > 0 && plot.height > 0);
+    assert!(stage_dir.join("env-sun-uniform-1spp.png").exists());
+
+    let dir = tempfile::tempdir().unwrap();
+    let out = pt(&["figures", "nope"], dir.path());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("nope") && stderr.contains("mc-estimator"),
+        "{stderr}"
+    );
+    assert_eq!(
+        files_in(dir.path()),
+        0,
+        "`pt figures nope` left a file behind"
+    );
+}
