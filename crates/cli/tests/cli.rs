@@ -209,3 +209,38 @@ fn figures_writes_the_table_and_the_plot_and_refuses_unknown_stages() {
         "`pt figures nope` left a file behind"
     );
 }
+
+#[test]
+fn whitted_figures_write_the_depth_sequence_and_the_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = pt(
+        &["figures", "whitted", "--quick", "--out-dir", "figs"],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stage_dir = dir.path().join("figs/whitted");
+    for scene in ["mirrors", "glass"] {
+        for depth in [1, 2, 3, 10] {
+            let png = stage_dir.join(format!("{scene}-d{depth}.png"));
+            let image = pt_core::image_io::RgbImage::read(&png).unwrap();
+            assert!(image.width > 0 && image.height > 0, "{}", png.display());
+        }
+    }
+    assert!(stage_dir.join("whitted-d10.png").exists());
+    assert!(stage_dir.join("glass-reference.png").exists());
+    let table = std::fs::read_to_string(stage_dir.join("table.md")).unwrap();
+    for needle in [
+        "| mirrors-d1.png | mirrors | 1 |",
+        "| glass-d10.png | glass | 10 |",
+        "| whitted-d10.png | whitted | 10 |",
+        "rays/pixel",
+        "| stochastic |",
+        "RMSE glass pixels",
+    ] {
+        assert!(table.contains(needle), "table.md lacks {needle}:\n{table}");
+    }
+}

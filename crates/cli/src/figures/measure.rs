@@ -4,7 +4,10 @@ use crate::error::CliError;
 use crate::report::progress_bar;
 use crate::stages::{self, StageOptions};
 use pt_core::Scene;
+use pt_core::camera::Camera;
+use pt_core::glam::Vec2;
 use pt_core::image_io::RgbImage;
+use pt_core::material::Material;
 use pt_core::metrics;
 use pt_core::render::{Render, RenderSettings};
 use std::path::Path;
@@ -110,6 +113,46 @@ impl Measurement {
     pub fn efficiency(&self) -> f64 {
         metrics::efficiency(self.mse, self.seconds)
     }
+}
+
+/// The built-in scene `name` and settings for an image `width` pixels wide (the height keeps
+/// the scene's aspect ratio) at `spp` samples per pixel and `seed`, on every core.
+pub fn scene_at_width(
+    name: &str,
+    width: u32,
+    spp: u32,
+    seed: u64,
+) -> Result<(Scene, RenderSettings), CliError> {
+    let scene = crate::scenes::load(name)?;
+    let d = scene.defaults;
+    let height = (u64::from(d.height) * u64::from(width) / u64::from(d.width.max(1))).max(1);
+    let settings = RenderSettings {
+        width,
+        height: u32::try_from(height).unwrap_or(u32::MAX),
+        spp,
+        seed,
+        threads: 0,
+    };
+    Ok((scene, settings))
+}
+
+/// For every pixel of the image `settings` describe, in row-major order, whether the camera
+/// ray through its centre first hits a surface whose material satisfies `keep`.
+pub fn pixels_seeing(
+    scene: &Scene,
+    settings: &RenderSettings,
+    keep: impl Fn(&Material) -> bool,
+) -> Vec<bool> {
+    let camera = Camera::new(&scene.camera, settings.width, settings.height);
+    (0..settings.height)
+        .flat_map(|y| (0..settings.width).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let centre = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+            scene
+                .intersect(&camera.ray(centre, Vec2::ZERO))
+                .is_some_and(|hit| keep(scene.material(&hit)))
+        })
+        .collect()
 }
 
 #[cfg(test)]

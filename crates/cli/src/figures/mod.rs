@@ -2,6 +2,7 @@
 
 mod mc_estimator;
 mod measure;
+mod whitted;
 
 use crate::error::{CliError, usage};
 use clap::Args;
@@ -11,7 +12,10 @@ use std::path::{Path, PathBuf};
 type MakeFigures = fn(&Path, bool) -> Result<(), CliError>;
 
 /// The stages that have figures, in lecture order, and what makes them.
-const FIGURES: &[(&str, MakeFigures)] = &[("mc-estimator", mc_estimator::run)];
+const FIGURES: &[(&str, MakeFigures)] = &[
+    ("mc-estimator", mc_estimator::run),
+    ("whitted", whitted::run),
+];
 
 /// Options of `pt figures`.
 #[derive(Args, Debug, Clone)]
