@@ -21,6 +21,7 @@ pub fn reflect(wo: Vec3, n: Vec3) -> Vec3 {
 /// Returns the transmitted direction (unit length if `wi` is), or `None` under total
 /// internal reflection, when `sin(theta_t) > 1`.
 pub fn refract(wi: Vec3, n: Vec3, eta: f32) -> Option<Vec3> {
+    // EXERCISE: refract
     let cos_i = wi.dot(n);
     let sin2_i = (1.0 - cos_i * cos_i).max(0.0);
     let sin2_t = sin2_i / (eta * eta);
@@ -29,6 +30,7 @@ pub fn refract(wi: Vec3, n: Vec3, eta: f32) -> Option<Vec3> {
     }
     let cos_t = (1.0 - sin2_t).sqrt();
     Some(-wi / eta + (cos_i / eta - cos_t) * n)
+    // EXERCISE_END
 }
 // ANCHOR_END: refract
 
