@@ -22,6 +22,8 @@ fn main() -> ExitCode {
     {
         ["student", dir] => student::write_student_tree(&root, Path::new(dir)).map(|(n, c)| {
             println!("wrote {n} files into {dir} ({c} with exercises or includes changed)");
+            println!("build it in its own target directory: with a CARGO_TARGET_DIR shared with");
+            println!("this tree, cargo takes one tree's build of a crate for the other's");
         }),
         ["lectures"] => rewrite_lectures(&root),
         _ => {
