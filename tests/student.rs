@@ -1,0 +1,65 @@
+//! The student tree (`cargo run -p xtask -- student DIR`), made in memory: every exercise
+//! marker pair in the sources is well formed, each exercise is set by exactly one lecture,
+//! and the stripped sources hold a `todo!` for each exercise while their anchors still
+//! resolve. The student tree is not compiled here (too slow for the test suite).
+
+use std::collections::BTreeSet;
+use xtask::{lectures, markers, student};
+
+#[test]
+fn every_exercise_becomes_a_todo_that_points_to_its_lecture() {
+    let root = student::workspace_root();
+    let files = student::tree_files(&root).expect("the workspace can be listed");
+    let texts = student::read_texts(&root, &files).expect("the files are readable");
+    let lecture_of = student::exercise_lectures(&texts).expect("no exercise is set twice");
+
+    let mut in_sources = BTreeSet::new();
+    for (path, text) in texts
+        .iter()
+        .filter(|(p, _)| p.extension().is_some_and(|e| e == "rs"))
+    {
+        let found = markers::exercises(text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        in_sources.extend(found.into_iter().map(|e| e.name));
+    }
+    assert!(
+        in_sources.len() >= 2,
+        "expected at least two exercises, found {in_sources:?}"
+    );
+    let declared: BTreeSet<String> = lecture_of.keys().cloned().collect();
+    assert_eq!(
+        in_sources, declared,
+        "the exercises marked in the sources and those the lectures set differ"
+    );
+
+    let changed = student::transform(&texts).expect("the student tree can be made");
+    for name in &in_sources {
+        let todo = format!("todo!(\"exercise {name}: see {}\")", lecture_of[name]);
+        let holders: Vec<_> = changed.values().filter(|t| t.contains(&todo)).collect();
+        assert!(!holders.is_empty(), "no source holds {todo}");
+    }
+    for (path, text) in &changed {
+        if path.extension().is_some_and(|e| e == "rs") {
+            let before = &texts[path];
+            for anchor in markers::anchor_names(before) {
+                markers::anchor(text, &anchor)
+                    .unwrap_or_else(|e| panic!("{}: anchor {anchor}: {e}", path.display()));
+            }
+            let again = markers::strip_exercises(text, |n| lecture_of.get(n).cloned()).unwrap();
+            assert_eq!(
+                &again,
+                text,
+                "{}: stripping twice changes it",
+                path.display()
+            );
+        } else {
+            // A student lecture shows the `todo!`, not the answer.
+            for inc in lectures::includes(text).unwrap() {
+                let source = changed.get(std::path::Path::new(&inc.path));
+                if let Some(source) = source {
+                    let region = markers::anchor(source, &inc.anchor).unwrap();
+                    assert_eq!(inc.block.as_deref(), Some(region.as_str()));
+                }
+            }
+        }
+    }
+}
