@@ -63,10 +63,9 @@ bench:
 
 # --- Lecture 2: Whitted (lectures/02-whitted.md) ---
 
-# Lecture 2, predict then look: mirrors and glass at depth 3 and 10 (16 spp, 4 light samples)
-# into out/exercises/ as PNG (to look at) and PFM (to measure), then pt compare's metrics of
-# depth 3 against depth 10 and a difference image per scene.
-# (pt render --stage whitted --scene S --max-depth D --out F; pt compare A B --diff D)
+# Renders at 16 spp with 4 light samples into out/exercises/, as PNG to look at and PFM to
+# measure, and writes out/exercises/<scene>-d3-vs-d10.png, where the two depths differ.
+# Lecture 2, predict then look: mirrors and glass at depth 3 and 10 and pt compare between them.  (pt render --stage whitted --max-depth D ...; pt compare A B --diff D)
 exercise-whitted-depth:
     mkdir -p out/exercises
     for s in mirrors glass; do for d in 3 10; do for f in png pfm; do cargo run --release -q -- render --stage whitted --scene $s --max-depth $d --spp 16 --light-samples 4 --out out/exercises/$s-d$d.$f || exit 1; done; done; echo "$s, depth 3 against depth 10:"; cargo run --release -q -- compare out/exercises/$s-d3.pfm out/exercises/$s-d10.pfm --diff out/exercises/$s-d3-vs-d10.png || exit 1; done
