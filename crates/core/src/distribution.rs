@@ -91,8 +91,21 @@ impl Distribution1D {
     /// Returns the point, its density, and its cell.
     pub fn sample_continuous(&self, u: f32) -> (f32, f32, usize) {
         let (i, _, du) = self.sample_discrete(u);
-        let x = (i as f32 + du) / self.len() as f32;
-        (x.min(1.0 - f32::EPSILON / 2.0), self.pdf_cell(i), i)
+        let mut x = ((i as f32 + du) / self.len() as f32).min(1.0 - f32::EPSILON / 2.0);
+        // Rounding can carry `x` across an edge of cell `i` (`i + du` rounds up to `i + 1` for
+        // `du` within an ulp of 1); keep it in the cell whose density is returned.
+        while self.cell(x) > i {
+            x = x.next_down();
+        }
+        while self.cell(x) < i {
+            x = x.next_up();
+        }
+        (x, self.pdf_cell(i), i)
+    }
+
+    /// The cell containing `x` in `[0, 1)`.
+    fn cell(&self, x: f32) -> usize {
+        ((x * self.len() as f32) as usize).min(self.len() - 1)
     }
 
     /// Density of [`Self::sample_continuous`] inside cell `i`.
@@ -102,8 +115,7 @@ impl Distribution1D {
 
     /// Density of [`Self::sample_continuous`] at `x` in `[0, 1)`.
     pub fn pdf(&self, x: f32) -> f32 {
-        let i = ((x * self.len() as f32) as usize).min(self.len() - 1);
-        self.pdf_cell(i)
+        self.pdf_cell(self.cell(x))
     }
 
     fn find_cell(&self, u: f32) -> usize {
@@ -168,6 +180,21 @@ mod tests {
         }
         assert_eq!(count[1], 0);
         assert!((count[0] as f32 / n as f32 - 0.25).abs() < 1e-3);
+    }
+
+    /// A random number just below a cell's upper cdf must still give a point in that cell,
+    /// with that cell's density (`i + du` used to round up to `i + 1` for large `i`).
+    #[test]
+    fn continuous_samples_stay_in_their_cell() {
+        let w: Vec<f32> = (0..1024).map(|i| 1.0 + (i % 7) as f32).collect();
+        let d = Distribution1D::new(&w);
+        for i in 0..d.len() {
+            let u = d.cdf[i + 1].next_down();
+            let (x, pdf, cell) = d.sample_continuous(u);
+            assert_eq!(cell, i);
+            assert!(((x * 1024.0) as usize) == i, "cell {i}: x = {x}");
+            assert_eq!(d.pdf(x), pdf, "cell {i}");
+        }
     }
 
     #[test]

@@ -125,7 +125,8 @@ fn uv_to_direction(uv: Vec2) -> Vec3 {
 }
 
 fn direction_to_uv(w: Vec3) -> Vec2 {
-    let theta = w.y.clamp(-1.0, 1.0).acos();
+    // atan2 rather than acos(w.y): acos loses theta near the poles, where w.y rounds to 1.
+    let theta = w.x.hypot(w.z).atan2(w.y);
     let phi = w.z.atan2(w.x);
     let phi = if phi < 0.0 { phi + 2.0 * PI } else { phi };
     Vec2::new(phi / (2.0 * PI), theta / PI)
@@ -157,6 +158,25 @@ mod tests {
             let uv = Vec2::new((k as f32 * 0.618) % 1.0, (k as f32 * 0.0099) % 1.0);
             let back = direction_to_uv(uv_to_direction(uv));
             assert!((back - uv).abs().max_element() < 1e-4, "{uv} {back}");
+        }
+    }
+
+    /// Within the texel row at the zenith the density in solid angle is `c / sin(theta)`;
+    /// `theta` must survive `w.y` rounding to 1 (it did not with `acos(w.y)`).
+    #[test]
+    fn pdf_is_accurate_next_to_the_poles() {
+        let sky = Sky::new(SkyParams::default());
+        let at = |theta: f32| {
+            let w = Vec3::new(theta.sin(), theta.cos(), 0.0);
+            sky.pdf(w) * theta.sin()
+        };
+        let reference = at(2e-3);
+        for theta in [1e-5, 1e-4, 1e-3] {
+            assert!(
+                (at(theta) - reference).abs() <= 1e-3 * reference,
+                "theta {theta}: {} vs {reference}",
+                at(theta)
+            );
         }
     }
 
