@@ -1,7 +1,7 @@
 //! Bounding volume hierarchy: binned SAH build, flat node array, ordered traversal.
 
 use crate::aabb::Aabb;
-use crate::ray::Ray;
+use crate::ray::{Ray, gamma};
 use glam::Vec3;
 
 /// One BVH node, 32 bytes.
@@ -106,13 +106,12 @@ impl Bvh {
         any_hit: bool,
         mut test: F,
     ) -> bool {
-        let inv_d = ray.d.recip();
-        let o = ray.o;
+        let rd = RayData::new(ray);
         let mut stack = [(0u32, 0.0f32); STACK];
         let mut sp = 0usize;
         let mut found = false;
         let root = &self.nodes[0];
-        if slab(root, o, inv_d, ray.t_max) == f32::INFINITY {
+        if slab(root, &rd, ray.t_max) == f32::INFINITY {
             return false;
         }
         let mut current = 0usize;
@@ -130,8 +129,8 @@ impl Bvh {
                 }
             } else {
                 let (a, b) = (current + 1, node.offset as usize);
-                let ta = slab(&self.nodes[a], o, inv_d, ray.t_max);
-                let tb = slab(&self.nodes[b], o, inv_d, ray.t_max);
+                let ta = slab(&self.nodes[a], &rd, ray.t_max);
+                let tb = slab(&self.nodes[b], &rd, ray.t_max);
                 let (near, t_near, far, t_far) = if ta <= tb {
                     (a, ta, b, tb)
                 } else {
@@ -162,15 +161,71 @@ impl Bvh {
     }
 }
 
-/// Entry distance of `ray` into the node's box, or infinity if it misses before `t_max`.
+/// What the slab test needs of a ray, computed once per traversal.
+struct RayData {
+    o: Vec3,
+    /// `1 / d`, with `+inf` for both `+0` and `-0` components (see [`slab`]).
+    inv_d: Vec3,
+}
+
+impl RayData {
+    #[inline(always)]
+    fn new(ray: &Ray) -> Self {
+        let d = ray.d;
+        let inv = |x: f32| if x == 0.0 { f32::INFINITY } else { 1.0 / x };
+        RayData {
+            o: ray.o,
+            inv_d: Vec3::new(inv(d.x), inv(d.y), inv(d.z)),
+        }
+    }
+}
+
+/// Shrinks the entry distance of a box so that rounding cannot cull a primitive hit lying on
+/// the box's face.
+///
+/// The entry distance is off by at most `gamma(3)` (reciprocal, subtraction, product), and
+/// Moeller-Trumbore's `t` for an axis-aligned triangle or parallelogram (whose box is flat,
+/// so every hit lies on the box face) by at most `gamma(7)`; shrinking by twice their sum keeps
+/// the entry at or below the hit there. (Found by `tests/bvh.rs`: a Cornell-box camera ray
+/// with `t_max` one ulp past its hit on the light was reported unoccluded, the hit being 2 ulps
+/// before the light box's computed entry.)
+const ENTER_SHRINK: f32 = 1.0 - 2.0 * gamma(10);
+/// Widens the exit distance of a box by the rounding of its computation (pbrt's bound).
+const EXIT_GROW: f32 = 1.0 + 2.0 * gamma(3);
+
+/// `a < b ? a : b`: the second operand when either is NaN (one `minss` on x86).
 #[inline(always)]
-fn slab(node: &Node, o: Vec3, inv_d: Vec3, t_max: f32) -> f32 {
-    let t0 = (node.min - o) * inv_d;
-    let t1 = (node.max - o) * inv_d;
-    let t_enter = t0.min(t1).max_element().max(0.0);
-    // Widen the exit by two ulps-worth so rounding cannot cull a box a hit lies on.
-    let t_exit = t0.max(t1).min_element() * (1.0 + 2.0 * crate::ray::gamma(3));
-    if t_enter <= t_exit && t_enter < t_max {
+fn min_or_second(a: f32, b: f32) -> f32 {
+    if a < b { a } else { b }
+}
+
+/// `a > b ? a : b`: the second operand when either is NaN (one `maxss` on x86).
+#[inline(always)]
+fn max_or_second(a: f32, b: f32) -> f32 {
+    if a > b { a } else { b }
+}
+
+/// Entry distance of the ray into the node's box, or infinity if it misses before `t_max`.
+///
+/// A direction component of `±0` has reciprocal `+inf`; an origin exactly on that axis's
+/// `min` (`max`) plane then gives `t0 = 0 * inf = NaN` (`t1 = NaN`), and the other plane `+inf`
+/// (`-inf`). The operand order below turns the NaN into "no constraint": `near` is NaN or
+/// `-inf`, `far` is `+inf` or NaN, and the reductions, which keep their accumulator when the
+/// comparison fails, drop the NaNs. So a ray running inside a box face stays inside the
+/// closed box (`tests/bvh.rs` checks this for `d.x = ±0`).
+#[inline(always)]
+fn slab(node: &Node, rd: &RayData, t_max: f32) -> f32 {
+    let t0 = (node.min - rd.o) * rd.inv_d;
+    let t1 = (node.max - rd.o) * rd.inv_d;
+    let (mut t_enter, mut t_exit) = (0.0f32, f32::INFINITY);
+    for axis in 0..3 {
+        let near = min_or_second(t1[axis], t0[axis]);
+        let far = max_or_second(t0[axis], t1[axis]);
+        t_enter = max_or_second(near, t_enter);
+        t_exit = min_or_second(far, t_exit);
+    }
+    let t_enter = t_enter * ENTER_SHRINK;
+    if t_enter <= t_exit * EXIT_GROW && t_enter < t_max {
         t_enter
     } else {
         f32::INFINITY

@@ -58,7 +58,8 @@ pub struct SurfacePoint {
     pub n: Vec3,
     /// Surface parameterisation in `[0, 1]^2`.
     pub uv: Vec2,
-    /// Bound on the absolute error of `p` (see `ray::offset_origin`).
+    /// Bound on the absolute error of `p` (see `ray::offset_origin`); for triangles and
+    /// parallelograms it also covers the error of the ray-plane side test near `p`.
     pub error: f32,
 }
 
@@ -159,14 +160,25 @@ fn intersect_planar(p0: Vec3, e1: Vec3, e2: Vec3, triangle: bool, ray: &Ray) -> 
 
 /// The point `p0 + u e1 + v e2`, computed from the surface coordinates (not from the ray) so
 /// that its error depends only on the shape's own size and position.
+///
+/// `error` bounds the rounding of `p` itself (`gamma(7)` of its terms) plus the error with
+/// which [`intersect_planar`] decides on which side of the plane a ray origin near `p` lies:
+/// its `t` numerator `e2 . ((o - p0) x e1)` is off by about `gamma(8) |o - p0| |e1| |e2|`,
+/// which in distance from the plane is `gamma(8) |o - p0| / sin(angle between e1, e2)`, with
+/// `|o - p0| <= |e1| + |e2|`. Without that term a ray spawned from a thin triangle (0.4
+/// degrees) in a near-grazing direction re-hit it (found by `tests/robust_origins.rs`).
 fn planar_point(p0: Vec3, e1: Vec3, e2: Vec3, uv: Vec2) -> SurfacePoint {
     let a = uv.x * e1;
     let b = uv.y * e2;
     let p = p0 + a + b;
-    let error = gamma(7) * (p0.abs() + a.abs() + b.abs()).max_element();
+    let cross = e1.cross(e2);
+    let (l1, l2, lc) = (e1.length(), e2.length(), cross.length());
+    let inv_sin = if lc > 0.0 { l1 * l2 / lc } else { 1.0 };
+    let error =
+        gamma(7) * (p0.abs() + a.abs() + b.abs()).max_element() + gamma(8) * (l1 + l2) * inv_sin;
     SurfacePoint {
         p,
-        n: e1.cross(e2).normalize(),
+        n: cross.normalize(),
         uv,
         error,
     }
