@@ -529,6 +529,23 @@ fn whitted_stage(b: &mut SceneBuilder) {
     });
 }
 
+/// A black-and-white checkerboard wall facing `+z` at `z`, behind the Whitted stage.
+fn checker_wall(b: &mut SceneBuilder, z: f32) {
+    let checker = b.material(Material::Diffuse {
+        albedo: Texture::Checker {
+            a: Rgb::splat(0.85),
+            b: Rgb::splat(0.1),
+            scale: 10.0,
+        },
+        two_sided: false,
+    });
+    b.shape(
+        rect([-4.0, 0.0, z], [8.0, 0.0, 0.0], [0.0, 5.0, 0.0]),
+        checker,
+        None,
+    );
+}
+
 /// Three nearly touching mirror spheres between a checkerboard wall and two coloured balls:
 /// every extra depth adds a generation of reflections of reflections.
 pub fn mirrors() -> Scene {
@@ -540,19 +557,7 @@ pub fn mirrors() -> Scene {
         max_depth: 10,
     });
     whitted_stage(&mut b);
-    let wall = b.material(Material::Diffuse {
-        albedo: Texture::Checker {
-            a: Rgb::splat(0.85),
-            b: Rgb::splat(0.1),
-            scale: 10.0,
-        },
-        two_sided: false,
-    });
-    b.shape(
-        rect([-4.0, 0.0, -1.8], [8.0, 0.0, 0.0], [0.0, 5.0, 0.0]),
-        wall,
-        None,
-    );
+    checker_wall(&mut b, -1.8);
     let mirror = b.material(Material::Mirror {
         reflectance: Rgb::splat(0.85),
     });
@@ -596,19 +601,7 @@ pub fn glass() -> Scene {
         max_depth: 10,
     });
     whitted_stage(&mut b);
-    let checker = b.material(Material::Diffuse {
-        albedo: Texture::Checker {
-            a: Rgb::splat(0.85),
-            b: Rgb::splat(0.1),
-            scale: 10.0,
-        },
-        two_sided: false,
-    });
-    b.shape(
-        rect([-4.0, 0.0, -1.5], [8.0, 0.0, 0.0], [0.0, 5.0, 0.0]),
-        checker,
-        None,
-    );
+    checker_wall(&mut b, -1.5);
     let glass = b.material(Material::Dielectric { eta: 1.5 });
     b.shape(
         Shape::Sphere {
