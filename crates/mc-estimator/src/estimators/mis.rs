@@ -49,6 +49,7 @@ pub fn mis(
 }
 // ANCHOR_END: mis_estimator
 
+// ANCHOR: mis_light_half
 /// The light half of MIS: one light sample weighted against `other_pdf`, the solid-angle
 /// density with which the other strategy (the BSDF, or any direction sampler) would
 /// have produced the same direction: `w_l f / p_l`, `w_l = h(p_l, p_other)`.
@@ -85,7 +86,9 @@ pub fn light_sample_mis(
     };
     f * (w / p_light)
 }
+// ANCHOR_END: mis_light_half
 
+// ANCHOR: mis_emission_weight
 /// The BSDF half of MIS: the weight `w_b = h(p_b, p_l)` of emission `seen` along `wi` from
 /// the point `p`, where `p_b` is the density the direction was sampled with and `p_l` the
 /// density with which light sampling would have chosen the same direction.
@@ -108,3 +111,4 @@ pub fn emission_mis_weight(
     };
     heuristic.weight(p_direction, p_light)
 }
+// ANCHOR_END: mis_emission_weight
