@@ -2,9 +2,10 @@
 //!
 //! - `<scene>-d<D>.png`: Whitted's depth sequence, `mirrors` and `glass` at depth 1, 2, 3
 //!   and 10, and `whitted` at 10 (classic both-branch glass);
-//! - `glass-both-<N>spp.png`, `glass-stochastic-<N>spp.png`, `glass-reference.png`: both-branch
-//!   against stochastic glass on `glass` at depth 10, at equal spp and at equal time, and the
-//!   reference they are measured against;
+//! - `glass-both-<N>spp.png`, `glass-stochastic-<N>spp.png`, `glass-stochastic-equal-time.png`,
+//!   `glass-reference.png`: both-branch against stochastic glass on `glass` at depth 10, at
+//!   equal spp and at equal time (its spp, which depends on the measured seconds, is in the
+//!   table), and the reference they are measured against;
 //! - `table.md`: seconds and rays per pixel of every image, and the comparison's RMSE.
 
 use super::measure::{Reference, pixels_seeing, render_png, scene_at_width};
@@ -216,7 +217,7 @@ fn glass_comparison(dir: &Path, budget: &Budget) -> Result<Comparison, CliError>
         GlassMode::Stochastic,
         equal_time_spp,
         SEED,
-        file(GlassMode::Stochastic, equal_time_spp),
+        format!("{COMPARE_SCENE}-stochastic-equal-time.png"),
     )?;
     let reference = render(
         GlassMode::Both,
