@@ -5,7 +5,7 @@ use crate::color::Rgb;
 use crate::light::Environment;
 use crate::material::{Material, Texture};
 use crate::mesh::{transform_shape, unit_cube_faces};
-use crate::scene::{Emission, RenderDefaults, Scene, SceneBuilder};
+use crate::scene::{Emission, MaterialId, RenderDefaults, Scene, SceneBuilder};
 use crate::shape::Shape;
 use crate::sky::{Sky, SkyParams};
 use glam::{Affine3A, Quat, Vec3};
@@ -15,6 +15,10 @@ pub const SCENES: &[(&str, &str)] = &[
     (
         "cornell",
         "Mitsuba 3's cornell_box(): two boxes, one area light; the benchmark scene",
+    ),
+    (
+        "cornell-spheres",
+        "the cornell box with a mirror and a glass sphere: its light seen in a mirror, through glass, and a caustic",
     ),
     (
         "furnace",
@@ -144,6 +148,7 @@ pub fn load(spec: &str) -> Result<Scene, BuiltinError> {
     };
     Ok(match name {
         "cornell" => cornell(),
+        "cornell-spheres" => cornell_spheres(),
         "furnace" => furnace(),
         "furnace-closed" => furnace_closed(
             number("albedo", 0.5, 0.0..=1.0)?,
@@ -184,7 +189,7 @@ fn rect(p0: [f32; 3], e1: [f32; 3], e2: [f32; 3]) -> Shape {
 }
 
 /// Adds the cube `[-1, 1]^3` mapped by `t`.
-fn add_box(b: &mut SceneBuilder, t: Affine3A, material: crate::scene::MaterialId) {
+fn add_box(b: &mut SceneBuilder, t: Affine3A, material: MaterialId) {
     for face in unit_cube_faces() {
         let shape = transform_shape(&face, &t).expect("built-in box transforms are regular");
         b.shape(shape, material, None);
@@ -194,10 +199,51 @@ fn add_box(b: &mut SceneBuilder, t: Affine3A, material: crate::scene::MaterialId
 /// Mitsuba 3's `cornell_box()`: walls are faces of `[-1, 1]^3` without the `+z` side, all
 /// one-sided diffuse, a one-sided area light just below the ceiling, and two boxes.
 pub fn cornell() -> Scene {
-    let mut b = SceneBuilder::new(
-        "cornell",
-        look_at([0.0, 0.0, 3.9], [0.0, 0.0, 0.0], 39.3077),
+    let (mut b, white) = cornell_shell("cornell");
+    let tall = Affine3A::from_translation(Vec3::new(-0.33, -0.4, -0.28))
+        * Affine3A::from_rotation_y(18.25f32.to_radians())
+        * Affine3A::from_scale(Vec3::new(0.3, 0.61, 0.3));
+    let short = Affine3A::from_translation(Vec3::new(0.335, -0.7, 0.38))
+        * Affine3A::from_rotation_y(-17f32.to_radians())
+        * Affine3A::from_scale(Vec3::splat(0.3));
+    add_box(&mut b, tall, white);
+    add_box(&mut b, short, white);
+    b.build()
+}
+
+/// The cornell box with a mirror sphere at the back left and a glass sphere at the front
+/// right instead of the two boxes: the light is seen in the mirror and through the glass,
+/// and the glass focuses it into a caustic on the floor. Light reaches the eye there only
+/// along paths whose last bounce is specular, which light sampling cannot find.
+pub fn cornell_spheres() -> Scene {
+    let (mut b, _) = cornell_shell("cornell-spheres");
+    let mirror = b.material(Material::Mirror {
+        reflectance: Rgb::splat(0.95),
+    });
+    let glass = b.material(Material::Dielectric { eta: 1.5 });
+    b.shape(
+        Shape::Sphere {
+            center: Vec3::new(-0.42, -0.62, -0.35),
+            radius: 0.38,
+        },
+        mirror,
+        None,
     );
+    b.shape(
+        Shape::Sphere {
+            center: Vec3::new(0.42, -0.62, 0.3),
+            radius: 0.38,
+        },
+        glass,
+        None,
+    );
+    b.build()
+}
+
+/// The five walls and the light of Mitsuba 3's `cornell_box()`, with its camera and
+/// defaults; returns the builder and the white wall material.
+fn cornell_shell(name: &str) -> (SceneBuilder, MaterialId) {
+    let mut b = SceneBuilder::new(name, look_at([0.0, 0.0, 3.9], [0.0, 0.0, 0.0], 39.3077));
     b.defaults(RenderDefaults {
         width: 256,
         height: 256,
@@ -242,15 +288,7 @@ pub fn cornell() -> Scene {
         white,
         Some(light),
     );
-    let tall = Affine3A::from_translation(Vec3::new(-0.33, -0.4, -0.28))
-        * Affine3A::from_rotation_y(18.25f32.to_radians())
-        * Affine3A::from_scale(Vec3::new(0.3, 0.61, 0.3));
-    let short = Affine3A::from_translation(Vec3::new(0.335, -0.7, 0.38))
-        * Affine3A::from_rotation_y(-17f32.to_radians())
-        * Affine3A::from_scale(Vec3::splat(0.3));
-    add_box(&mut b, tall, white);
-    add_box(&mut b, short, white);
-    b.build()
+    (b, white)
 }
 
 /// A unit diffuse sphere of albedo 0.8 in a constant environment of radiance 1.
