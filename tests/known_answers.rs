@@ -134,3 +134,80 @@ fn closed_furnace_sums_the_bounces() {
         }
     }
 }
+
+/// A convex mirror (reflectance 0.9) or glass sphere (eta 1.5) alone in a constant
+/// environment of radiance 1: a ray that hits the mirror sees the environment once
+/// reflected, 0.9; one that hits the glass sees it through any number of refractions and
+/// internal reflections, all of weight 1, so 1 once the few paths still inside the sphere
+/// after 50 bounces are negligible. Both are seen only after specular bounces, where light
+/// sampling finds nothing: the emission rule decides, and the `depth == 0` rule
+/// (`EmissionRule::CameraOnly`) sees black in the mirror.
+#[test]
+fn mirror_and_glass_spheres_in_a_furnace_show_the_environment() {
+    use pt_core::camera::CameraDesc;
+    use pt_core::light::Environment;
+    use pt_core::material::Material;
+    use pt_core::shape::Shape;
+    use pt_core::{Rgb, SceneBuilder};
+    use recursive_pt::EmissionRule;
+
+    let sphere_in_furnace = |material: Material| {
+        let camera = CameraDesc {
+            from: Vec3::new(0.0, 0.0, 4.0),
+            to: Vec3::ZERO,
+            up: Vec3::Y,
+            fov_deg: 40.0,
+            lens_radius: 0.0,
+            focus_distance: 4.0,
+        };
+        let mut b = SceneBuilder::new("specular-furnace", camera);
+        let m = b.material(material);
+        let sphere = Shape::Sphere {
+            center: Vec3::ZERO,
+            radius: 1.0,
+        };
+        b.shape(sphere, m, None);
+        b.environment(Environment::Constant { le: Rgb::WHITE });
+        b.build()
+    };
+    let ray = Ray::new(
+        Vec3::new(0.3, 0.2, 4.0),
+        Vec3::new(-0.05, -0.03, -1.0).normalize(),
+    );
+    let d = 50;
+    let camera_only = DirectIndirect {
+        emission: EmissionRule::CameraOnly,
+        ..DirectIndirect::new(d)
+    };
+    let path_tracers = || -> Vec<Box<dyn Integrator>> {
+        vec![
+            Box::new(Kajiya { max_depth: d }),
+            Box::new(DirectIndirect::new(d)),
+            Box::new(PathTracer::new(d, Sampling::Mis)),
+            Box::new(PathTracer::new(d, Sampling::NeeOnly)),
+            Box::new(PathTracer::new(d, Sampling::BsdfOnly)),
+        ]
+    };
+
+    let mirror = sphere_in_furnace(Material::Mirror {
+        reflectance: Rgb::splat(0.9),
+    });
+    let mut integrators = path_tracers();
+    integrators.push(Box::new(Whitted {
+        max_depth: d,
+        light_samples: 1,
+        glass: GlassMode::Both,
+    }));
+    for i in integrators {
+        let e = estimate_li(i.as_ref(), &mirror, &ray, 1000, 3);
+        check(&e, 0.9, &format!("{} on a mirror", i.name()));
+    }
+    let e = estimate_li(&camera_only, &mirror, &ray, 1000, 3);
+    check(&e, 0.0, &format!("{} on a mirror", camera_only.name()));
+
+    let glass = sphere_in_furnace(Material::Dielectric { eta: 1.5 });
+    for i in path_tracers() {
+        let e = estimate_li(i.as_ref(), &glass, &ray, 20_000, 4);
+        check(&e, 1.0, &format!("{} on glass", i.name()));
+    }
+}
