@@ -8,6 +8,7 @@ use recursive_pt::mc_estimator::shading::Seen;
 use recursive_pt::mc_estimator::{Heuristic, ShadingPoint};
 use recursive_pt::pt_core::glam::Vec3;
 use recursive_pt::pt_core::light::LightSelect;
+use recursive_pt::pt_core::material::BsdfSample;
 use recursive_pt::pt_core::{Integrator, Ray, Rgb, Sampler, Scene};
 
 /// Which estimators the loop combines at each vertex.
@@ -74,18 +75,38 @@ impl PathTracer {
     }
 }
 
+// ANCHOR: bounce
 /// The previous vertex as emission weighting needs it: `None` for the camera and after a
 /// specular bounce (emission there must count in full).
 #[derive(Clone, Copy)]
 struct Previous {
+    /// Its position.
     p: Vec3,
+    /// The solid-angle density with which it sampled the direction the path left it in.
     pdf: f32,
 }
 
+/// The path leaves the vertex at `p` along the sampled direction `s`: returns the new path
+/// throughput (`beta` times `fr |cos| / pdf`, which is `s.weight`) and the vertex as the next
+/// emission's weight needs it (`None` after a specular bounce).
+#[inline]
+fn bounce(beta: Rgb, p: Vec3, s: &BsdfSample) -> (Rgb, Option<Previous>) {
+    // EXERCISE: path_throughput
+    let prev = (!s.delta).then_some(Previous { p, pdf: s.pdf });
+    (beta * s.weight, prev)
+    // EXERCISE_END
+}
+// ANCHOR_END: bounce
+
 impl<T: Termination, D: DirectionSampler, R: Recorder> PathTracer<T, D, R> {
-    /// The weight of emission `seen` along `wi` by a path whose previous vertex was `prev`.
+    // ANCHOR: emission_weight
+    /// The weight of emission `seen` along `wi` by a path whose previous vertex was `prev`:
+    /// 1 where no light sample could have found it (camera rays, specular bounces, BSDF
+    /// sampling only), 0 where NEE alone counts it, the MIS weight of the direction sample
+    /// against light sampling otherwise.
     #[inline]
     fn emission_weight(&self, scene: &Scene, prev: Option<Previous>, seen: &Seen, wi: Vec3) -> f32 {
+        // EXERCISE: emission_weight
         match (self.sampling, prev) {
             (Sampling::BsdfOnly, _) | (_, None) => 1.0,
             (Sampling::NeeOnly, Some(_)) => 0.0,
@@ -93,7 +114,9 @@ impl<T: Termination, D: DirectionSampler, R: Recorder> PathTracer<T, D, R> {
                 emission_mis_weight(scene, v.p, seen, wi, v.pdf, self.select, Heuristic::Power)
             }
         }
+        // EXERCISE_END
     }
+    // ANCHOR_END: emission_weight
 
     /// Direct light at `sp` from one light sample, weighted against the direction sampler.
     #[inline]
@@ -180,12 +203,8 @@ impl<T: Termination, D: DirectionSampler, R: Recorder> Integrator for PathTracer
                 break;
             };
             self.recorder.vertex(&mut path, &sp, &s, beta);
-            beta *= s.weight;
+            (beta, prev) = bounce(beta, hit.p, &s);
             eta_scale *= s.eta * s.eta;
-            prev = (!s.delta).then_some(Previous {
-                p: hit.p,
-                pdf: s.pdf,
-            });
             depth += 1;
 
             // Possibly terminate the path early.

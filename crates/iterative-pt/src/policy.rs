@@ -6,6 +6,7 @@ use recursive_pt::pt_core::glam::Vec3;
 use recursive_pt::pt_core::material::BsdfSample;
 use recursive_pt::pt_core::{Rgb, Sampler};
 
+// ANCHOR: termination
 /// When to stop a path before `max_depth`.
 pub trait Termination: Sync {
     /// Decides after the bounce that brought the path to `depth` whether it goes on.
@@ -18,6 +19,7 @@ pub trait Termination: Sync {
     /// A short name for the integrator's name.
     fn name(&self) -> String;
 }
+// ANCHOR_END: termination
 
 /// Never stop early: only `max_depth` ends a path (stage 3's behaviour).
 #[derive(Clone, Copy, Debug, Default)]
@@ -33,6 +35,7 @@ impl Termination for NoTermination {
     }
 }
 
+// ANCHOR: direction_sampler
 /// How to choose the direction in which a path continues.
 pub trait DirectionSampler: Sync {
     /// Samples the next direction at `sp`; `weight` is `fr |cos| / pdf`.
@@ -45,6 +48,7 @@ pub trait DirectionSampler: Sync {
     /// A short name for the integrator's name.
     fn name(&self) -> String;
 }
+// ANCHOR_END: direction_sampler
 
 /// Sample the BSDF (stage 3's behaviour).
 #[derive(Clone, Copy, Debug, Default)]
@@ -67,6 +71,7 @@ impl DirectionSampler for BsdfDirections {
     }
 }
 
+// ANCHOR: recorder
 /// What to record along a path (path guiding learns from it).
 pub trait Recorder: Sync {
     /// Per-path state, created empty for every camera sample.
@@ -82,6 +87,7 @@ pub trait Recorder: Sync {
     /// The path has ended.
     fn finish(&self, path: Self::Path);
 }
+// ANCHOR_END: recorder
 
 /// Record nothing.
 #[derive(Clone, Copy, Debug, Default)]

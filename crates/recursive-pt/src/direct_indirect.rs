@@ -4,6 +4,7 @@ use whitted::mc_estimator::{ShadingPoint, Strategy};
 use whitted::pt_core::light::LightSelect;
 use whitted::pt_core::{Integrator, Ray, Rgb, Sampler, Scene};
 
+// ANCHOR: emission_rule
 /// When a vertex reached by an indirect ray counts the light it emits.
 ///
 /// Direct lighting already accounts for light reached after a non-specular bounce, so that
@@ -19,6 +20,7 @@ pub enum EmissionRule {
     #[default]
     CameraAndSpecular,
 }
+// ANCHOR_END: emission_rule
 
 /// Direct plus indirect:
 ///
@@ -61,6 +63,7 @@ impl DirectIndirect {
         depth: u32,
         count_emission: bool,
     ) -> Rgb {
+        // EXERCISE: direct_indirect_trace
         let Some(hit) = scene.intersect(ray) else {
             return if count_emission {
                 scene.env_le(ray.d)
@@ -92,6 +95,7 @@ impl DirectIndirect {
             EmissionRule::CameraAndSpecular => s.delta,
         };
         l + s.weight * self.trace(&hit.spawn_ray(s.wi), scene, sampler, depth + 1, count_next)
+        // EXERCISE_END
     }
     // ANCHOR_END: direct_indirect_trace
 }

@@ -20,6 +20,7 @@ impl Kajiya {
     // ANCHOR: kajiya_trace
     /// Radiance arriving along `ray`, whose origin is a vertex with `depth` bounces behind it.
     pub fn trace(&self, ray: &Ray, scene: &Scene, sampler: &mut Sampler, depth: u32) -> Rgb {
+        // EXERCISE: kajiya_trace
         let Some(hit) = scene.intersect(ray) else {
             return scene.env_le(ray.d);
         };
@@ -33,6 +34,7 @@ impl Kajiya {
             return le;
         };
         le + s.weight * self.trace(&hit.spawn_ray(s.wi), scene, sampler, depth + 1)
+        // EXERCISE_END
     }
     // ANCHOR_END: kajiya_trace
 }

@@ -49,6 +49,7 @@ pub fn mis(
 }
 // ANCHOR_END: mis_estimator
 
+// ANCHOR: mis_halves
 /// The light half of MIS: one light sample weighted against `other_pdf`, the solid-angle
 /// density with which the other strategy (the BSDF, or any direction sampler) would
 /// have produced the same direction: `w_l f / p_l`, `w_l = h(p_l, p_other)`.
@@ -108,3 +109,4 @@ pub fn emission_mis_weight(
     };
     heuristic.weight(p_direction, p_light)
 }
+// ANCHOR_END: mis_halves
