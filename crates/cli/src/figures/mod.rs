@@ -1,7 +1,9 @@
 //! `pt figures STAGE`: re-creates one lecture's figures and tables into `OUT/STAGE/`.
 
+mod iterative_pt;
 mod mc_estimator;
 mod measure;
+mod recursive_pt;
 
 use crate::error::{CliError, usage};
 use clap::Args;
@@ -11,7 +13,11 @@ use std::path::{Path, PathBuf};
 type MakeFigures = fn(&Path, bool) -> Result<(), CliError>;
 
 /// The stages that have figures, in lecture order, and what makes them.
-const FIGURES: &[(&str, MakeFigures)] = &[("mc-estimator", mc_estimator::run)];
+const FIGURES: &[(&str, MakeFigures)] = &[
+    ("mc-estimator", mc_estimator::run),
+    ("recursive-pt", recursive_pt::run),
+    ("iterative-pt", iterative_pt::run),
+];
 
 /// Options of `pt figures`.
 #[derive(Args, Debug, Clone)]

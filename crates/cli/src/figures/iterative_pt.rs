@@ -1,0 +1,218 @@
+//! The figures and tables of `lectures/04-iterative-pt.md`, at max depth 8:
+//!
+//! - `recursive.png` (stage 3's direct + indirect) and `iterative.png` (stage 4's loop, NEE
+//!   only) on `cornell` at equal spp and seed, and `difference.png`, their absolute
+//!   difference scaled so that the largest is white (the scale is in `table.md`);
+//! - `glossy-lights-{mis,nee,bsdf}.png`: the loop's three samplings at equal spp against
+//!   `glossy-lights-reference.png` (MIS, another seed);
+//! - `table.md`: the metrics of the difference; RMSE, seconds and efficiency per sampling.
+
+use super::measure::{Measurement, Reference, render_png};
+use super::recursive_pt::{mean, mis, setup, write_png};
+use crate::error::CliError;
+use crate::stages::{RecursiveArg, StageOptions};
+use iterative_pt::Sampling;
+use pt_core::Scene;
+use pt_core::camera::Camera;
+use pt_core::glam::Vec2;
+use pt_core::image_io::write_atomically;
+use pt_core::material::Material;
+use pt_core::metrics;
+use pt_core::render::RenderSettings;
+use recursive_pt::EmissionRule;
+use std::fmt::Write as _;
+use std::path::Path;
+
+const STAGE: &str = "iterative-pt";
+/// Seed of the measured renders; the reference uses another, so the two are independent.
+const SEED: u64 = 0;
+const REFERENCE_SEED: u64 = 1;
+/// Max depth of every render.
+const MAX_DEPTH: u32 = 8;
+
+/// How much work the figures take.
+struct Budget {
+    /// Image width; heights keep each scene's aspect ratio.
+    width: u32,
+    /// Samples per pixel of the recursive against iterative comparison.
+    equal_spp: u32,
+    /// Samples per pixel of the three samplings on `glossy-lights`.
+    sampling_spp: u32,
+    /// Samples per pixel of the `glossy-lights` reference.
+    reference_spp: u32,
+}
+
+/// About a minute on two cores.
+const FULL: Budget = Budget {
+    width: 128,
+    equal_spp: 64,
+    sampling_spp: 256,
+    reference_spp: 4096,
+};
+
+/// A second or two: for tests and the tour.
+const QUICK: Budget = Budget {
+    width: 32,
+    equal_spp: 4,
+    sampling_spp: 4,
+    reference_spp: 32,
+};
+
+/// The loop's samplings, in table order: name in files and tables, and the sampling.
+const SAMPLINGS: [(&str, Sampling); 3] = [
+    ("mis", Sampling::Mis),
+    ("nee", Sampling::NeeOnly),
+    ("bsdf", Sampling::BsdfOnly),
+];
+
+/// Writes every figure and `table.md` into `dir`, at the quick budget if `quick`.
+pub fn run(dir: &Path, quick: bool) -> Result<(), CliError> {
+    let budget = if quick { &QUICK } else { &FULL };
+    std::fs::create_dir_all(dir)?;
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut table = String::from(
+        "# iterative-pt: the loop against the recursion, MIS against NEE and BSDF\n\n",
+    );
+    let _ = writeln!(
+        table,
+        "Written by `pt figures iterative-pt{}` on {threads} threads: images {} pixels wide, \
+         seed {SEED}, max depth {MAX_DEPTH}. One run: seconds depend on the machine and its \
+         load.\n",
+        if quick { " --quick" } else { "" },
+        budget.width,
+    );
+    table.push_str(&recursive_against_iterative(dir, budget)?);
+    table.push_str(&samplings(dir, budget)?);
+    write_atomically(&dir.join("table.md"), table.as_bytes())?;
+    print!("{table}");
+    println!("wrote the figures and table.md into {}", dir.display());
+    Ok(())
+}
+
+/// Stage 3's direct + indirect and stage 4's NEE-only loop on `cornell`, same spp and seed.
+fn recursive_against_iterative(dir: &Path, budget: &Budget) -> Result<String, CliError> {
+    let (scene, settings) = setup("cornell", budget.width, budget.equal_spp, SEED)?;
+    let recursive = StageOptions {
+        recursive: RecursiveArg::DirectIndirect,
+        emission: EmissionRule::CameraAndSpecular,
+        max_depth: MAX_DEPTH,
+        ..StageOptions::default()
+    };
+    let iterative = StageOptions {
+        sampling: Sampling::NeeOnly,
+        max_depth: MAX_DEPTH,
+        ..StageOptions::default()
+    };
+    let label = format!("cornell recursive {} spp", settings.spp);
+    let png = dir.join("recursive.png");
+    let a = render_png("recursive-pt", &recursive, &scene, &settings, &label, &png)?;
+    let label = format!("cornell iterative {} spp", settings.spp);
+    let png = dir.join("iterative.png");
+    let b = render_png(STAGE, &iterative, &scene, &settings, &label, &png)?;
+
+    let (ia, ib) = (a.film.to_rgb(), b.film.to_rgb());
+    let m = metrics::compare(&ib, &ia);
+    let diff: Vec<f32> = ia.iter().zip(&ib).map(|(x, y)| (x - y).abs()).collect();
+    let largest = diff.iter().copied().fold(0.0f32, f32::max);
+    let exposure = if largest > 0.0 { -largest.log2() } else { 0.0 };
+    write_png(&dir.join("difference.png"), &settings, diff, exposure)?;
+    let (ma, sa) = a.film.mean_with_standard_error();
+    let mut s = format!(
+        "## The recursion and the loop (`cornell`, {} spp, same seed)\n\n\
+         `recursive.png`: stage 3's direct + indirect; `iterative.png`: stage 4's loop with NEE \
+         only. Both draw the same random numbers in the same order for the same decisions, so \
+         they trace the same paths: the images differ only by f32 rounding (the recursion \
+         adds the vertices' light from the last vertex back, the loop from the first on).\n\n\
+         | | recursive | iterative |\n|---|---:|---:|\n\
+         | seconds | {:.2} | {:.2} |\n| image mean | {:.6} | {:.6} |\n\n",
+        settings.spp, a.stats.seconds, b.stats.seconds, m.mean_b, m.mean_a
+    );
+    let _ = writeln!(
+        s,
+        "| metric of iterative against recursive | value |\n|---|---:|\n\
+         | MSE | {:.3e} |\n| RMSE | {:.3e} |\n| mean absolute difference | {:.3e} |\n\
+         | largest absolute difference | {largest:.3e} |\n\
+         | image mean's standard error (the noise, for scale) | {sa:.3e} |\n\
+         | largest difference relative to the image mean | {:.1e} |\n\n\
+         `difference.png` is |iterative - recursive| at exposure {exposure:+.1} stops: the \
+         largest difference is white.\n",
+        m.mse,
+        m.rmse,
+        m.mae,
+        f64::from(largest) / ma
+    );
+    Ok(s)
+}
+
+/// MIS, NEE only and BSDF only on `glossy-lights` at equal spp against a reference.
+fn samplings(dir: &Path, budget: &Budget) -> Result<String, CliError> {
+    let name = "glossy-lights";
+    let (scene, settings) = setup(name, budget.width, budget.reference_spp, REFERENCE_SEED)?;
+    let label = format!("{name} reference, mis {} spp", settings.spp);
+    let png = dir.join(format!("{name}-reference.png"));
+    let render = render_png(STAGE, &mis(MAX_DEPTH), &scene, &settings, &label, &png)?;
+    let reference = Reference::new(&render);
+    let on_plate = plate_pixels(&scene, &settings);
+
+    let settings = RenderSettings {
+        spp: budget.sampling_spp,
+        seed: SEED,
+        ..settings
+    };
+    let mut rows = Vec::new();
+    for (sampling, s) in SAMPLINGS {
+        let options = StageOptions {
+            sampling: s,
+            max_depth: MAX_DEPTH,
+            ..StageOptions::default()
+        };
+        let label = format!("{name} {sampling} {} spp", settings.spp);
+        let png = dir.join(format!("{name}-{sampling}.png"));
+        let render = render_png(STAGE, &options, &scene, &settings, &label, &png)?;
+        let image = render.film.to_rgb();
+        let plates = reference.mse(&image, |p| on_plate[p]).sqrt();
+        let rest = reference.mse(&image, |p| !on_plate[p]).sqrt();
+        let m = Measurement::new(&render, settings.spp, &reference);
+        rows.push((sampling, m, plates, rest, mean(&image)));
+    }
+    let best = rows.iter().map(|r| r.1.efficiency()).fold(0.0, f64::max);
+    let mut s = format!(
+        "## MIS, NEE only, BSDF only (`{name}`, {} spp)\n\n\
+         Reference: MIS at {} spp, seed {REFERENCE_SEED}; RMSE is against it less its own \
+         noise, over the whole image, over the pixels whose centre sees a plate, and over the \
+         others (lights, backdrop); efficiency is 1 / (MSE x seconds) over the whole image.\n\n\
+         | sampling | RMSE | RMSE on the plates | RMSE elsewhere | image mean | seconds | efficiency | vs best |\n\
+         |---|---:|---:|---:|---:|---:|---:|---:|\n",
+        settings.spp, budget.reference_spp
+    );
+    for (sampling, m, plates, rest, image_mean) in &rows {
+        let _ = writeln!(
+            s,
+            "| {sampling} | {:.4} | {plates:.4} | {rest:.4} | {image_mean:.4} | {:.2} | {:.3e} | {:.3} |",
+            m.rmse(),
+            m.seconds,
+            m.efficiency(),
+            m.efficiency() / best
+        );
+    }
+    Ok(s)
+}
+
+/// Whether each pixel's centre sees a rough conductor (the plates of `glossy-lights`).
+fn plate_pixels(scene: &Scene, settings: &RenderSettings) -> Vec<bool> {
+    let camera = Camera::new(&scene.camera, settings.width, settings.height);
+    (0..settings.height)
+        .flat_map(|y| (0..settings.width).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let centre = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+            scene
+                .intersect(&camera.ray(centre, Vec2::ZERO))
+                .is_some_and(|h| {
+                    matches!(
+                        scene.materials.get(h.material as usize),
+                        Some(Material::Conductor { .. })
+                    )
+                })
+        })
+        .collect()
+}
