@@ -21,10 +21,11 @@ stage NAME *ARGS:
 figures STAGE *ARGS:
     cargo run --release -- figures {{STAGE}} {{ARGS}}
 
-# One stage's tests, e.g. after an exercise: `just check mc-estimator`.  (cargo test -p STAGE; mc-estimator also: cargo test -p pt-core --lib -- sampling material)
+# One stage's tests, e.g. after an exercise: `just check mc-estimator`.  (cargo test -p STAGE; mc-estimator also: cargo test -p pt-core --lib -- sampling material; recursive-pt and iterative-pt also: cargo test -p pt-tests --test known_answers --test agreement)
 check STAGE:
     cargo test -p {{STAGE}}
     if [ "{{STAGE}}" = mc-estimator ]; then cargo test -p pt-core --lib -- sampling material; fi
+    if [ "{{STAGE}}" = recursive-pt ] || [ "{{STAGE}}" = iterative-pt ]; then cargo test -p pt-tests --test known_answers --test agreement; fi
 
 # The student tree in ../pt-student: every exercise body replaced by todo!.  (cargo run -p xtask -- student ../pt-student)
 student:
@@ -60,3 +61,62 @@ snap:
 # Ray-throughput benchmarks (criterion; median in target/criterion).  (cargo bench -p pt-core)
 bench:
     cargo bench -p pt-core --bench rays
+
+# ---- Lectures 3 and 4: recursive-pt and iterative-pt ----
+
+# Lecture 3, predict then measure: Kajiya against direct + indirect on cornell at 64 spp: RMSE and seconds against a reference.  (pt render ... --out out/exercises/...; pt compare A REF)
+exercise-kajiya:
+    #!/usr/bin/env bash
+    set -euo pipefail
+    mkdir -p out/exercises
+    size="--scene cornell --width 128 --height 128 --max-depth 8"
+    cargo run --release -q -- render --stage iterative-pt $size --spp 1024 --seed 1 --out out/exercises/cornell-reference.pfm
+    for i in kajiya direct-indirect; do
+        cargo run --release -q -- render --stage recursive-pt --integrator $i $size --spp 64 --out out/exercises/cornell-$i.pfm
+        echo "$i against the reference:"
+        cargo run --release -q -- compare out/exercises/cornell-$i.pfm out/exercises/cornell-reference.pfm
+    done
+
+# Lecture 3, predict then measure: what the depth == 0 emission rule loses on cornell-spheres (difference in out/exercises/cornell-spheres-lost.png).  (pt render --emission RULE ...; pt compare --diff)
+exercise-emission-rule:
+    #!/usr/bin/env bash
+    set -euo pipefail
+    mkdir -p out/exercises
+    for rule in camera-only camera-and-specular; do
+        cargo run --release -q -- render --stage recursive-pt --integrator direct-indirect --emission $rule --scene cornell-spheres --width 128 --height 128 --spp 64 --out out/exercises/cornell-spheres-$rule.pfm
+    done
+    echo "camera-only (a) against camera-and-specular (b):"
+    cargo run --release -q -- compare out/exercises/cornell-spheres-camera-only.pfm out/exercises/cornell-spheres-camera-and-specular.pfm --diff out/exercises/cornell-spheres-lost.png
+
+# Lecture 4, what's wrong with a loop with no exit: the bias of a depth cap D on furnace-closed (albedo 0.9, Le 1), measured against -a^(D+1)/(1-a).  (pt render --stage iterative-pt --scene furnace-closed:albedo=0.9 --max-depth D --stats ...)
+exercise-depth-bias:
+    #!/usr/bin/env bash
+    set -euo pipefail
+    mkdir -p out/exercises
+    echo "furnace-closed:albedo=0.9, 32x32 at 256 spp; with no depth cap every pixel is Le / (1 - a) = 10"
+    printf "%5s %10s %10s %10s %10s %8s\n" D measured expected bias predicted seconds
+    for d in 0 1 2 5 10 20 50; do
+        json=out/exercises/furnace-closed-d$d.json
+        cargo run --release -q -- render --stage iterative-pt --scene furnace-closed:albedo=0.9 --max-depth $d --spp 256 --stats $json --out out/exercises/furnace-closed-d$d.pfm > /dev/null
+        flat=$(tr -d ' \n' < $json)
+        mean=$(echo "$flat" | sed 's/.*"mean_rgb":\[\([^],]*\).*/\1/')
+        seconds=$(echo "$flat" | sed 's/.*"seconds":\([^,}]*\).*/\1/')
+        awk -v d=$d -v m=$mean -v s=$seconds 'BEGIN { a = 0.9; printf "%5d %10.4f %10.4f %+10.4f %+10.4f %8.3f\n", d, m, (1 - a^(d+1)) / (1 - a), m - 10, -a^(d+1) / (1 - a), s }'
+    done
+
+# Lecture 4, predict then measure: MIS, NEE only and BSDF only on glossy-lights and cornell at 64 spp: RMSE and seconds against MIS at 1024 spp.  (pt render --stage iterative-pt --sampling S ...; pt compare A REF)
+exercise-sampling:
+    #!/usr/bin/env bash
+    set -euo pipefail
+    mkdir -p out/exercises
+    for scene in glossy-lights:85 cornell:128; do
+        height=${scene#*:}
+        scene=${scene%:*}
+        size="--scene $scene --width 128 --height $height --max-depth 8"
+        cargo run --release -q -- render --stage iterative-pt $size --sampling mis --spp 1024 --seed 1 --out out/exercises/$scene-reference.pfm > /dev/null
+        for s in mis nee bsdf; do
+            echo "$scene, $s:"
+            cargo run --release -q -- render --stage iterative-pt $size --sampling $s --spp 64 --out out/exercises/$scene-$s.pfm
+            cargo run --release -q -- compare out/exercises/$scene-$s.pfm out/exercises/$scene-reference.pfm
+        done
+    done
