@@ -170,32 +170,64 @@ fn samplings(dir: &Path, budget: &Budget) -> Result<String, CliError> {
         let png = dir.join(format!("{name}-{sampling}.png"));
         let render = render_png(STAGE, &options, &scene, &settings, &label, &png)?;
         let image = render.film.to_rgb();
-        let plates = reference.mse(&image, |p| on_plate[p]).sqrt();
-        let rest = reference.mse(&image, |p| !on_plate[p]).sqrt();
-        let m = Measurement::new(&render, settings.spp, &reference);
-        rows.push((sampling, m, plates, rest, mean(&image)));
+        rows.push(Row {
+            sampling,
+            m: Measurement::new(&render, settings.spp, &reference),
+            plates_mse: reference.mse(&image, |p| on_plate[p]),
+            rest_mse: reference.mse(&image, |p| !on_plate[p]),
+            mean: mean(&image),
+        });
     }
-    let best = rows.iter().map(|r| r.1.efficiency()).fold(0.0, f64::max);
+    let best = rows.iter().map(|r| r.m.efficiency()).fold(0.0, f64::max);
+    let best_plates = rows.iter().map(Row::plates_efficiency).fold(0.0, f64::max);
     let mut s = format!(
         "## MIS, NEE only, BSDF only (`{name}`, {} spp)\n\n\
          Reference: MIS at {} spp, seed {REFERENCE_SEED}; RMSE is against it less its own \
          noise, over the whole image, over the pixels whose centre sees a plate, and over the \
-         others (lights, backdrop); efficiency is 1 / (MSE x seconds) over the whole image.\n\n\
-         | sampling | RMSE | RMSE on the plates | RMSE elsewhere | image mean | seconds | efficiency | vs best |\n\
-         |---|---:|---:|---:|---:|---:|---:|---:|\n",
+         others (lights, backdrop); efficiency is 1 / (MSE x seconds), over the whole image \
+         and over the plates, and \"vs best\" divides it by the best sampling's.\n\n\
+         | sampling | seconds | RMSE | efficiency | vs best | RMSE on the plates | efficiency on the plates | vs best | RMSE elsewhere | image mean |\n\
+         |---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
         settings.spp, budget.reference_spp
     );
-    for (sampling, m, plates, rest, image_mean) in &rows {
+    for r in &rows {
         let _ = writeln!(
             s,
-            "| {sampling} | {:.4} | {plates:.4} | {rest:.4} | {image_mean:.4} | {:.2} | {:.3e} | {:.3} |",
-            m.rmse(),
-            m.seconds,
-            m.efficiency(),
-            m.efficiency() / best
+            "| {} | {:.2} | {:.4} | {:.3e} | {:.3} | {:.4} | {:.3e} | {:.3} | {:.4} | {:.4} |",
+            r.sampling,
+            r.m.seconds,
+            r.m.rmse(),
+            r.m.efficiency(),
+            r.m.efficiency() / best,
+            r.plates_mse.sqrt(),
+            r.plates_efficiency(),
+            r.plates_efficiency() / best_plates,
+            r.rest_mse.sqrt(),
+            r.mean,
         );
     }
     Ok(s)
+}
+
+/// One sampling measured on `glossy-lights`.
+struct Row {
+    /// Its name.
+    sampling: &'static str,
+    /// Over the whole image.
+    m: Measurement,
+    /// The MSE over the pixels whose centre sees a plate.
+    plates_mse: f64,
+    /// The MSE over the other pixels.
+    rest_mse: f64,
+    /// The image mean.
+    mean: f64,
+}
+
+impl Row {
+    /// `1 / (MSE x seconds)` over the plates.
+    fn plates_efficiency(&self) -> f64 {
+        metrics::efficiency(self.plates_mse, self.m.seconds)
+    }
 }
 
 /// Whether each pixel's centre sees a rough conductor (the plates of `glossy-lights`).
