@@ -1,7 +1,9 @@
 //! `pt figures STAGE`: re-creates one lecture's figures and tables into `OUT/STAGE/`.
 
+mod iterative_pt;
 mod mc_estimator;
 mod measure;
+mod recursive_pt;
 mod whitted;
 
 use crate::error::{CliError, usage};
@@ -15,6 +17,8 @@ type MakeFigures = fn(&Path, bool) -> Result<(), CliError>;
 const FIGURES: &[(&str, MakeFigures)] = &[
     ("mc-estimator", mc_estimator::run),
     ("whitted", whitted::run),
+    ("recursive-pt", recursive_pt::run),
+    ("iterative-pt", iterative_pt::run),
 ];
 
 /// Options of `pt figures`.
