@@ -59,6 +59,16 @@ pub fn includes(markdown: &str) -> Result<Vec<Include>, String> {
         } else {
             (None, 0)
         };
+        if let Some(prev) = found
+            .last()
+            .filter(|p: &&Include| p.line + p.block_lines > i)
+        {
+            return Err(format!(
+                "line {}: this include lies inside the code block of the include on line {}",
+                i + 1,
+                prev.line
+            ));
+        }
         found.push(Include {
             line: i + 1,
             path: path.to_string(),
@@ -140,5 +150,13 @@ mod tests {
         let again = regenerate(&new, |p, a| Ok(format!("{p} {a}\n"))).unwrap();
         assert_eq!(again, new, "a fixed point");
         assert!(regenerate(LECTURE, |_, _| Err("gone".into())).is_err());
+    }
+
+    #[test]
+    fn an_include_inside_another_block_is_an_error_not_a_panic() {
+        let md = "<!-- include: a.rs#x -->\n```rust\n<!-- include: b.rs#y -->\n```\n";
+        let err = includes(md).expect_err("nested includes are refused");
+        assert!(err.contains("line 3"), "{err}");
+        assert!(regenerate(md, |_, _| Ok(String::new())).is_err());
     }
 }
