@@ -7,14 +7,11 @@
 //!   `glossy-lights-reference.png` (MIS, another seed);
 //! - `table.md`: the metrics of the difference; RMSE, seconds and efficiency per sampling.
 
-use super::measure::{Measurement, Reference, render_png};
-use super::recursive_pt::{mean, mis, setup, write_png};
+use super::measure::{Measurement, Reference, pixels_seeing, render_png, scene_at_width};
+use super::recursive_pt::{mean, mis, write_png};
 use crate::error::CliError;
 use crate::stages::{RecursiveArg, StageOptions};
 use iterative_pt::Sampling;
-use pt_core::Scene;
-use pt_core::camera::Camera;
-use pt_core::glam::Vec2;
 use pt_core::image_io::write_atomically;
 use pt_core::material::Material;
 use pt_core::metrics;
@@ -91,7 +88,7 @@ pub fn run(dir: &Path, quick: bool) -> Result<(), CliError> {
 
 /// Stage 3's direct + indirect and stage 4's NEE-only loop on `cornell`, same spp and seed.
 fn recursive_against_iterative(dir: &Path, budget: &Budget) -> Result<String, CliError> {
-    let (scene, settings) = setup("cornell", budget.width, budget.equal_spp, SEED)?;
+    let (scene, settings) = scene_at_width("cornell", budget.width, budget.equal_spp, SEED)?;
     let recursive = StageOptions {
         recursive: RecursiveArg::DirectIndirect,
         emission: EmissionRule::CameraAndSpecular,
@@ -147,12 +144,15 @@ fn recursive_against_iterative(dir: &Path, budget: &Budget) -> Result<String, Cl
 /// MIS, NEE only and BSDF only on `glossy-lights` at equal spp against a reference.
 fn samplings(dir: &Path, budget: &Budget) -> Result<String, CliError> {
     let name = "glossy-lights";
-    let (scene, settings) = setup(name, budget.width, budget.reference_spp, REFERENCE_SEED)?;
+    let (scene, settings) =
+        scene_at_width(name, budget.width, budget.reference_spp, REFERENCE_SEED)?;
     let label = format!("{name} reference, mis {} spp", settings.spp);
     let png = dir.join(format!("{name}-reference.png"));
     let render = render_png(STAGE, &mis(MAX_DEPTH), &scene, &settings, &label, &png)?;
     let reference = Reference::new(&render);
-    let on_plate = plate_pixels(&scene, &settings);
+    let on_plate = pixels_seeing(&scene, &settings, |m| {
+        matches!(m, Material::Conductor { .. })
+    });
 
     let settings = RenderSettings {
         spp: budget.sampling_spp,
@@ -228,23 +228,4 @@ impl Row {
     fn plates_efficiency(&self) -> f64 {
         metrics::efficiency(self.plates_mse, self.m.seconds)
     }
-}
-
-/// Whether each pixel's centre sees a rough conductor (the plates of `glossy-lights`).
-fn plate_pixels(scene: &Scene, settings: &RenderSettings) -> Vec<bool> {
-    let camera = Camera::new(&scene.camera, settings.width, settings.height);
-    (0..settings.height)
-        .flat_map(|y| (0..settings.width).map(move |x| (x, y)))
-        .map(|(x, y)| {
-            let centre = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
-            scene
-                .intersect(&camera.ray(centre, Vec2::ZERO))
-                .is_some_and(|h| {
-                    matches!(
-                        scene.materials.get(h.material as usize),
-                        Some(Material::Conductor { .. })
-                    )
-                })
-        })
-        .collect()
 }

@@ -9,7 +9,7 @@
 //! - `table.md`: RMSE, seconds and efficiency per scene and strategy, RMSE per spp on
 //!   `env-sun` and per plate on `glossy-lights`.
 
-use super::measure::{Measurement, Reference, render_png};
+use super::measure::{Measurement, Reference, render_png, scene_at_width};
 use crate::error::CliError;
 use crate::plot::{LogLogPlot, PowerLaw, Series};
 use crate::stages::StageOptions;
@@ -154,29 +154,10 @@ pub fn run(dir: &Path, quick: bool) -> Result<(), CliError> {
     Ok(())
 }
 
-/// The scene `name` and render settings at the budget's width and `spp`.
-fn setup(
-    name: &str,
-    budget: &Budget,
-    spp: u32,
-    seed: u64,
-) -> Result<(Scene, RenderSettings), CliError> {
-    let scene = crate::scenes::load(name)?;
-    let d = scene.defaults;
-    let height = (u64::from(d.height) * u64::from(budget.width) / u64::from(d.width)).max(1);
-    let settings = RenderSettings {
-        width: budget.width,
-        height: height as u32,
-        spp,
-        seed,
-        threads: 0,
-    };
-    Ok((scene, settings))
-}
-
 /// Renders the reference of scene `name` into `<name>-reference.png`.
 fn reference(dir: &Path, budget: &Budget, name: &str) -> Result<Reference, CliError> {
-    let (scene, settings) = setup(name, budget, budget.reference_spp, REFERENCE_SEED)?;
+    let (scene, settings) =
+        scene_at_width(name, budget.width, budget.reference_spp, REFERENCE_SEED)?;
     let label = format!("{name} reference, mis {} spp", settings.spp);
     let png = dir.join(format!("{name}-reference.png"));
     let render = render_png(STAGE, &options(MIS), &scene, &settings, &label, &png)?;
@@ -201,7 +182,7 @@ fn measure(
     suffix: &str,
     reference: &Reference,
 ) -> Result<(Measurement, Render), CliError> {
-    let (scene, settings) = setup(name, budget, spp, SEED)?;
+    let (scene, settings) = scene_at_width(name, budget.width, spp, SEED)?;
     let label = format!("{name} {} {spp} spp", v.label);
     let png = dir.join(format!("{name}-{}{suffix}.png", v.file));
     let render = render_png(STAGE, &options(v.strategy), &scene, &settings, &label, &png)?;
@@ -246,7 +227,7 @@ fn equal_spp(
     variants: &[Variant],
 ) -> Result<Comparison, CliError> {
     let reference = reference(dir, budget, name)?;
-    let (scene, settings) = setup(name, budget, budget.equal_spp, SEED)?;
+    let (scene, settings) = scene_at_width(name, budget.width, budget.equal_spp, SEED)?;
     let (mut rows, mut images) = (Vec::new(), Vec::new());
     for v in variants {
         let (m, render) = measure(dir, budget, name, v, budget.equal_spp, "", &reference)?;

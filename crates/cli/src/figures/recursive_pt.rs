@@ -13,11 +13,10 @@
 //!   `depth == 0` rule loses (the difference of the two rules, same seed, exposure 0);
 //! - `table.md`: every number above.
 
-use super::measure::{Measurement, Reference, render_png};
+use super::measure::{Measurement, Reference, render_png, scene_at_width};
 use crate::error::CliError;
 use crate::stages::{RecursiveArg, StageOptions};
 use iterative_pt::Sampling;
-use pt_core::Scene;
 use pt_core::image_io::{RgbImage, write_atomically};
 use pt_core::render::{Render, RenderSettings};
 use recursive_pt::EmissionRule;
@@ -90,27 +89,6 @@ pub fn run(dir: &Path, quick: bool) -> Result<(), CliError> {
     Ok(())
 }
 
-/// The scene `name` with settings `width` pixels wide (keeping the scene's aspect ratio),
-/// `spp` and `seed`, on every core.
-pub(super) fn setup(
-    name: &str,
-    width: u32,
-    spp: u32,
-    seed: u64,
-) -> Result<(Scene, RenderSettings), CliError> {
-    let scene = crate::scenes::load(name)?;
-    let d = scene.defaults;
-    let height = (u64::from(d.height) * u64::from(width) / u64::from(d.width)).max(1);
-    let settings = RenderSettings {
-        width,
-        height: height as u32,
-        spp,
-        seed,
-        threads: 0,
-    };
-    Ok((scene, settings))
-}
-
 /// Writes linear RGB `data` of the size of `settings` to `png`, scaled by `2^exposure`.
 pub(super) fn write_png(
     png: &Path,
@@ -169,7 +147,7 @@ pub(super) fn mis(max_depth: u32) -> StageOptions {
 /// `crates/recursive-pt` tests this). Each sample's difference is the light of its path's
 /// `k`-bounce part, never negative but for f32 rounding.
 fn bounces(dir: &Path, budget: &Budget) -> Result<String, CliError> {
-    let (scene, settings) = setup("cornell", budget.width, budget.bounce_spp, SEED)?;
+    let (scene, settings) = scene_at_width("cornell", budget.width, budget.bounce_spp, SEED)?;
     let mut images: Vec<(u32, Vec<f32>)> = Vec::new();
     for depth in CUMULATIVE {
         let options = direct_indirect(depth, EmissionRule::CameraAndSpecular);
@@ -227,7 +205,7 @@ fn bounces(dir: &Path, budget: &Budget) -> Result<String, CliError> {
 
 /// Kajiya against direct + indirect on `cornell` at the budget's spps, against a reference.
 fn comparison(dir: &Path, budget: &Budget) -> Result<String, CliError> {
-    let (scene, settings) = setup(
+    let (scene, settings) = scene_at_width(
         "cornell",
         budget.width,
         budget.reference_spp,
@@ -302,7 +280,7 @@ fn comparison(dir: &Path, budget: &Budget) -> Result<String, CliError> {
 /// The emission rules on `cornell-spheres`, with Kajiya (which needs no rule) as the check.
 fn emission(dir: &Path, budget: &Budget) -> Result<String, CliError> {
     let name = "cornell-spheres";
-    let (scene, settings) = setup(name, budget.width, budget.emission_spp, SEED)?;
+    let (scene, settings) = scene_at_width(name, budget.width, budget.emission_spp, SEED)?;
     let run = |what: &str, options: StageOptions, seed: u64| -> Result<Render, CliError> {
         let settings = RenderSettings { seed, ..settings };
         let label = format!("{name} {what} {} spp", settings.spp);
