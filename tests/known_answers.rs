@@ -144,32 +144,11 @@ fn closed_furnace_sums_the_bounces() {
 /// (`EmissionRule::CameraOnly`) sees black in the mirror.
 #[test]
 fn mirror_and_glass_spheres_in_a_furnace_show_the_environment() {
-    use pt_core::camera::CameraDesc;
-    use pt_core::light::Environment;
+    use pt_core::Rgb;
     use pt_core::material::Material;
-    use pt_core::shape::Shape;
-    use pt_core::{Rgb, SceneBuilder};
     use recursive_pt::EmissionRule;
 
-    let sphere_in_furnace = |material: Material| {
-        let camera = CameraDesc {
-            from: Vec3::new(0.0, 0.0, 4.0),
-            to: Vec3::ZERO,
-            up: Vec3::Y,
-            fov_deg: 40.0,
-            lens_radius: 0.0,
-            focus_distance: 4.0,
-        };
-        let mut b = SceneBuilder::new("specular-furnace", camera);
-        let m = b.material(material);
-        let sphere = Shape::Sphere {
-            center: Vec3::ZERO,
-            radius: 1.0,
-        };
-        b.shape(sphere, m, None);
-        b.environment(Environment::Constant { le: Rgb::WHITE });
-        b.build()
-    };
+    let sphere_in_furnace = builtin::furnace_with;
     let ray = Ray::new(
         Vec3::new(0.3, 0.2, 4.0),
         Vec3::new(-0.05, -0.03, -1.0).normalize(),

@@ -293,6 +293,12 @@ fn cornell_shell(name: &str) -> (SceneBuilder, MaterialId) {
 
 /// A unit diffuse sphere of albedo 0.8 in a constant environment of radiance 1.
 pub fn furnace() -> Scene {
+    furnace_with(Material::diffuse(Rgb::splat(0.8)))
+}
+
+/// The `furnace` scene with the sphere made of `material`: the white-furnace test of any
+/// material (a lossless one must render 1 everywhere).
+pub fn furnace_with(material: Material) -> Scene {
     let mut b = SceneBuilder::new("furnace", look_at([0.0, 0.0, 4.0], [0.0, 0.0, 0.0], 40.0));
     b.defaults(RenderDefaults {
         width: 64,
@@ -300,7 +306,7 @@ pub fn furnace() -> Scene {
         spp: 64,
         max_depth: 8,
     });
-    let m = b.material(Material::diffuse(Rgb::splat(0.8)));
+    let m = b.material(material);
     b.shape(
         Shape::Sphere {
             center: Vec3::ZERO,

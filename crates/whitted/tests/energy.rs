@@ -2,39 +2,17 @@
 //! environment of radiance 1 absorb nothing, so every pixel must be 1 up to the energy of
 //! the paths the depth limit cuts off — which is computed here in closed form and tested.
 
-use whitted::pt_core::camera::CameraDesc;
 use whitted::pt_core::glam::Vec3;
-use whitted::pt_core::light::Environment;
 use whitted::pt_core::material::Material;
 use whitted::pt_core::optics::fresnel_dielectric;
 use whitted::pt_core::render::{RenderSettings, render};
-use whitted::pt_core::shape::Shape;
-use whitted::pt_core::{Estimate, Integrator, Ray, Rgb, Sampler, Scene, SceneBuilder};
+use whitted::pt_core::{Estimate, Integrator, Ray, Rgb, Sampler, Scene};
 use whitted::{GlassMode, Whitted};
 
 const ETA: f32 = 1.5;
 
 fn sphere_in_furnace(material: Material) -> Scene {
-    let camera = CameraDesc {
-        from: Vec3::new(0.0, 0.0, 4.0),
-        to: Vec3::ZERO,
-        up: Vec3::Y,
-        fov_deg: 40.0,
-        lens_radius: 0.0,
-        focus_distance: 4.0,
-    };
-    let mut b = SceneBuilder::new("sphere-in-furnace", camera);
-    let m = b.material(material);
-    b.shape(
-        Shape::Sphere {
-            center: Vec3::ZERO,
-            radius: 1.0,
-        },
-        m,
-        None,
-    );
-    b.environment(Environment::Constant { le: Rgb::WHITE });
-    b.build()
+    whitted::pt_core::builtin::furnace_with(material)
 }
 
 fn whitted(max_depth: u32, glass: GlassMode) -> Whitted {
