@@ -70,10 +70,22 @@ pub fn fresnel_conductor(cos_i: f32, eta: Rgb, k: Rgb) -> Rgb {
         let a = (0.5 * (a2b2 + t0)).max(0.0).sqrt();
         let t1 = a2b2 + cos2;
         let t2 = 2.0 * c * a;
-        let rs = (t1 - t2) / (t1 + t2);
+        // Every term is non-negative, so a sum of 0 means all vanish. For `t1 + t2` that is
+        // the index-matched `eta = 1, k = 0` (no interface: F = 0 at every angle) at
+        // grazing incidence, where `cos^2` underflowed; 0 / 0 was NaN.
+        let rs = if t1 + t2 > 0.0 {
+            (t1 - t2) / (t1 + t2)
+        } else {
+            0.0
+        };
         let t3 = cos2 * a2b2 + sin2 * sin2;
         let t4 = t2 * sin2;
-        let rp = rs * (t3 - t4) / (t3 + t4);
+        // `t3 + t4 = 0` needs `sin = 0`: normal incidence, where `rp = rs`.
+        let rp = if t3 + t4 > 0.0 {
+            rs * (t3 - t4) / (t3 + t4)
+        } else {
+            rs
+        };
         (0.5 * (rp + rs)).clamp(0.0, 1.0)
     };
     Rgb::new(f(eta.0.x, k.0.x), f(eta.0.y, k.0.y), f(eta.0.z, k.0.z))
