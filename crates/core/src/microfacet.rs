@@ -13,16 +13,21 @@ pub struct Ggx {
 
 impl Ggx {
     /// Density of microfacet normals `D(wm)` (projected-area normalised: the integral of
-    /// `D(wm) cos(theta_m)` over the hemisphere is 1).
+    /// `D(wm) cos(theta_m)` over the hemisphere is 1); zero below the horizon.
+    ///
+    /// Written `alpha^2 / (pi (alpha^2 cos^2 + sin^2)^2)`, which equals the textbook
+    /// `1 / (pi alpha^2 cos^4 (1 + tan^2 / alpha^2)^2)` but stays in range at the horizon:
+    /// there the textbook denominator multiplies a `cos^4` that underflows (through
+    /// subnormals, to 0 below `cos(theta_m)` of about 5e-12) by a `tan^4` that does not, so
+    /// `D` lost its precision and then became infinite. `sin^2` is `x^2 + y^2` rather than
+    /// `1 - cos^2`, which is exact near the normal.
     pub fn d(&self, wm: Vec3) -> f32 {
-        let cos2 = wm.z * wm.z;
-        if cos2 <= 0.0 {
+        if wm.z <= 0.0 {
             return 0.0;
         }
-        let tan2 = (1.0 - cos2).max(0.0) / cos2;
         let a2 = self.alpha * self.alpha;
-        let e = 1.0 + tan2 / a2;
-        1.0 / (PI * a2 * cos2 * cos2 * e * e)
+        let k = a2 * (wm.z * wm.z) + (wm.x * wm.x + wm.y * wm.y);
+        a2 / (PI * k * k)
     }
 
     /// Smith's auxiliary function `Lambda(w)`.
@@ -74,4 +79,19 @@ impl Ggx {
         // Unstretch.
         Vec3::new(self.alpha * nh.x, self.alpha * nh.y, nh.z.max(1e-6)).normalize()
     }
+}
+
+/// The half vector `normalize(wo + wi)` of a reflection, or `None` when `wo + wi` vanishes
+/// (`wi = -wo`).
+///
+/// The sum is divided by its largest component before it is normalised: for two directions
+/// at the horizon on opposite azimuths it can be as short as 1e-45, and its squared length
+/// then underflows to 0, which made `normalize` return NaN.
+pub fn half_vector(wo: Vec3, wi: Vec3) -> Option<Vec3> {
+    let h = wo + wi;
+    let m = h.abs().max_element();
+    if m.is_nan() || m <= 0.0 {
+        return None;
+    }
+    Some((h / m).normalize())
 }
