@@ -6,7 +6,7 @@
 
 use crate::color::Rgb;
 use crate::frame::Frame;
-use crate::microfacet::Ggx;
+use crate::microfacet::{Ggx, half_vector};
 use crate::optics::{fresnel_conductor, fresnel_dielectric};
 use crate::sampling;
 use glam::{Vec2, Vec3};
@@ -68,7 +68,8 @@ pub enum Material {
         eta: Rgb,
         /// Imaginary part (absorption), per channel.
         k: Rgb,
-        /// GGX roughness in `[1e-3, 1]`.
+        /// GGX roughness in `[1e-4, 1]` (scene files accept `[1e-3, 1]`); down to 1e-4
+        /// `eval`, `pdf` and `sample` stay finite at every angle (`tests/stress_bsdf.rs`).
         alpha: f32,
     },
 }
@@ -154,6 +155,17 @@ pub enum Lobe {
     },
 }
 
+/// Whether a diffuse lobe reflects from `cos_o` to `cos_i` (local `z`): both on the same
+/// side, and that side the front unless the material is two-sided.
+///
+/// Compared by sign, not by `cos_o * cos_i > 0`: that product of two cosines at the horizon
+/// underflows to 0, which made `eval` black for a pair that `sample` returns.
+fn diffuse_reflects(cos_o: f32, cos_i: f32, two_sided: bool) -> bool {
+    let front = cos_o > 0.0 && cos_i > 0.0;
+    let back = cos_o < 0.0 && cos_i < 0.0;
+    front || (two_sided && back)
+}
+
 /// A direction sampled from a BSDF.
 #[derive(Clone, Copy, Debug)]
 pub struct BsdfSample {
@@ -204,7 +216,7 @@ impl Bsdf {
         let (wo, wi) = (self.frame.to_local(wo), self.frame.to_local(wi));
         match self.lobe {
             Lobe::Diffuse { albedo, two_sided } => {
-                if wo.z * wi.z > 0.0 && (two_sided || wo.z > 0.0) {
+                if diffuse_reflects(wo.z, wi.z, two_sided) {
                     albedo * FRAC_1_PI
                 } else {
                     Rgb::BLACK
@@ -215,9 +227,19 @@ impl Bsdf {
                 if wo.z <= 0.0 || wi.z <= 0.0 {
                     return Rgb::BLACK;
                 }
-                let wm = (wo + wi).normalize();
+                let Some(wm) = half_vector(wo, wi) else {
+                    return Rgb::BLACK;
+                };
+                let g2 = ggx.g2(wo, wi);
+                if g2 == 0.0 {
+                    // Masked entirely: a cosine so small that its square underflowed. The
+                    // product of the cosines below can then underflow too, and 0 / 0 was NaN.
+                    // (When `G2 > 0` both squares are at least the smallest subnormal, so
+                    // the product is not 0.)
+                    return Rgb::BLACK;
+                }
                 let f = fresnel_conductor(wo.dot(wm), eta, k);
-                f * (ggx.d(wm) * ggx.g2(wo, wi) / (4.0 * wo.z * wi.z))
+                f * (ggx.d(wm) * g2 / (4.0 * wo.z * wi.z))
             }
         }
     }
@@ -229,7 +251,7 @@ impl Bsdf {
         let (wo, wi) = (self.frame.to_local(wo), self.frame.to_local(wi));
         match self.lobe {
             Lobe::Diffuse { two_sided, .. } => {
-                if wo.z * wi.z > 0.0 && (two_sided || wo.z > 0.0) {
+                if diffuse_reflects(wo.z, wi.z, two_sided) {
                     wi.z.abs() * FRAC_1_PI
                 } else {
                     0.0
@@ -240,8 +262,13 @@ impl Bsdf {
                 if wo.z <= 0.0 || wi.z <= 0.0 {
                     return 0.0;
                 }
-                let wm = (wo + wi).normalize();
-                ggx.visible_pdf(wo, wm) / (4.0 * wo.dot(wm))
+                let Some(wm) = half_vector(wo, wi) else {
+                    return 0.0;
+                };
+                // The visible-normal density times the reflection Jacobian,
+                // `visible_pdf(wo, wm) / (4 wo.wm)`, with `wo.wm` cancelled: computed as a
+                // quotient it was 0 / 0 = NaN where `wo.wm` underflowed.
+                ggx.d(wm) * (ggx.g1(wo) / (4.0 * wo.z))
             }
         }
     }
@@ -265,13 +292,18 @@ impl Bsdf {
                 if wo_l.z < 0.0 {
                     wi_l.z = -wi_l.z;
                 }
-                if wi_l.z == 0.0 {
+                // The density of the direction returned, in world space: the round trip
+                // through the frame rounds the cosine (and can move a direction at the
+                // horizon to the other side, where the density is 0).
+                let wi = to_world(wi_l);
+                let pdf = self.pdf(wo, wi);
+                if pdf <= 0.0 {
                     return None;
                 }
                 Some(BsdfSample {
-                    wi: to_world(wi_l),
+                    wi,
                     weight: albedo,
-                    pdf: wi_l.z.abs() * FRAC_1_PI,
+                    pdf,
                     delta: false,
                     eta: 1.0,
                 })
@@ -322,7 +354,8 @@ impl Bsdf {
                 }
                 let wi = to_world(wi_l);
                 let pdf = self.pdf(wo, wi);
-                if pdf.is_nan() || pdf <= 0.0 {
+                if pdf <= 0.0 {
+                    // Fully masked, or moved below the horizon by the frame's rounding.
                     return None;
                 }
                 let weight = self.eval(wo, wi) * (self.frame.to_local(wi).z / pdf);
