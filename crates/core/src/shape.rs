@@ -184,15 +184,62 @@ fn planar_point(p0: Vec3, e1: Vec3, e2: Vec3, uv: Vec2) -> SurfacePoint {
     }
 }
 
+/// `v / |v|` without the overflow and underflow of `normalize`: where `|v|^2` is not a normal
+/// float, `v` is divided by its largest component first (in the normal range it is
+/// `normalize`, bit for bit). `None` for the zero vector and for non-finite ones.
+fn direction(v: Vec3) -> Option<Vec3> {
+    if normal_float(v.length_squared()) {
+        return Some(v.normalize());
+    }
+    let m = v.abs().max_element();
+    (m > 0.0 && m.is_finite()).then(|| (v / m).normalize())
+}
+
+/// Whether `x` is a finite float at least `f32::MIN_POSITIVE`: a squared length that lost no
+/// precision to underflow or overflow.
+#[inline(always)]
+fn normal_float(x: f32) -> bool {
+    (f32::MIN_POSITIVE..f32::INFINITY).contains(&x)
+}
+
 /// Ray-sphere intersection with the discriminant computed as in pbrt-v4 (`r^2 - |f - (f.d) d|^2`
 /// instead of `b^2 - 4ac`), which stays accurate for rays starting near the surface.
+///
+/// The quadratic is solved for `o - c` and `r` scaled by `2^-floor(log2 r)` and `d` by
+/// `2^-floor(log2 max |d_i|)`, so that its terms are near 1 at any scale; `t` is scaled back.
+/// Scaling by powers of two is exact, so in the ordinary range the result is bit-identical to
+/// the unscaled one, but the products of four lengths (`|d|^2 r^2` under the square root) no
+/// longer underflow: a sphere of radius 5e-11 hit by a ray with `|d| = 8e-11` got `t` wrong
+/// by 2e-5 relative, and spheres below ~1e-19 (whose `r^2` is 0) were hit at their centre.
+/// A sphere of radius 0 is never hit.
 #[inline(always)]
 fn intersect_sphere(center: Vec3, radius: f32, ray: &Ray) -> Option<ShapeHit> {
-    let f = ray.o - center;
-    let a = ray.d.length_squared();
-    let half_b = f.dot(ray.d);
+    if radius.is_nan() || radius <= 0.0 {
+        return None;
+    }
+    let d_max = ray.d.abs().max_element();
+    // With r and |d| within 2^+-20 no product leaves the normal range: no scaling (whose
+    // result would be the same).
+    const LO: f32 = f32::from_bits((127 - 20) << 23);
+    const HI: f32 = f32::from_bits((127 + 20) << 23);
+    let (f, d, radius, back) = if (LO..=HI).contains(&radius) && (LO..=HI).contains(&d_max) {
+        (ray.o - center, ray.d, radius, 0)
+    } else {
+        let s_exp = -floor_log2(radius);
+        let d_exp = -floor_log2(d_max);
+        let (s, sd) = (pow2(s_exp), pow2(d_exp));
+        ((ray.o - center) * s, ray.d * sd, radius * s, d_exp - s_exp)
+    };
+    solve_sphere(f, d, radius, ray.t_max, back)
+}
+
+/// The nearest `t` in `(0, t_max)` with `|f + t' d| = radius` and `t = t' 2^back`.
+#[inline(always)]
+fn solve_sphere(f: Vec3, d: Vec3, radius: f32, t_max: f32, back: i32) -> Option<ShapeHit> {
+    let a = d.length_squared();
+    let half_b = f.dot(d);
     let c = f.length_squared() - radius * radius;
-    let l = f - (half_b / a) * ray.d;
+    let l = f - (half_b / a) * d;
     let disc_over_a = radius * radius - l.length_squared();
     if disc_over_a < 0.0 {
         return None;
@@ -211,19 +258,44 @@ fn intersect_sphere(center: Vec3, radius: f32, ray: &Ray) -> Option<ShapeHit> {
         if x < y { (x, y) } else { (y, x) }
     };
     let t = if t0 > 0.0 { t0 } else { t1 };
-    if t > 0.0 && t < ray.t_max {
+    // Back to the ray's own parameter.
+    let t = if back == 0 {
+        t
+    } else {
+        t * pow2(back / 2) * pow2(back - back / 2)
+    };
+    if t > 0.0 && t < t_max {
         Some(ShapeHit { t, uv: Vec2::ZERO })
     } else {
         None
     }
 }
 
+/// `floor(log2 x)` for positive finite `x`, clamped to `[-126, 127]` (subnormals give -126
+/// or -127, which is enough to bring them near 1 in the scaling above).
+#[inline(always)]
+fn floor_log2(x: f32) -> i32 {
+    (((x.to_bits() >> 23) & 0xff) as i32 - 127).max(-126)
+}
+
+/// `2^k` for `k` clamped to `[-126, 126]` (normal floats).
+#[inline(always)]
+fn pow2(k: i32) -> f32 {
+    f32::from_bits(((k.clamp(-126, 126) + 127) as u32) << 23)
+}
+
 /// The sphere point nearest `p_approx`: re-projecting onto the sphere removes the error the
 /// ray parameter carried.
 fn sphere_point(center: Vec3, radius: f32, p_approx: Vec3) -> SurfacePoint {
+    // Below radii of ~1e-19 the squared length underflowed and every normal was +z: scale
+    // before normalising there (and only there, so that other normals keep their bits).
     let d = p_approx - center;
-    let len = d.length();
-    let n = if len > 0.0 { d / len } else { Vec3::Z };
+    let len_sq = d.length_squared();
+    let n = if normal_float(len_sq) {
+        d / len_sq.sqrt()
+    } else {
+        direction(d).unwrap_or(Vec3::Z)
+    };
     let p = center + radius * n;
     let phi = n.y.atan2(n.x);
     let phi = if phi < 0.0 { phi + 2.0 * PI } else { phi };
