@@ -82,8 +82,8 @@ impl Shape {
     /// Surface area.
     pub fn area(&self) -> f32 {
         match *self {
-            Shape::Triangle { e1, e2, .. } => 0.5 * e1.cross(e2).length(),
-            Shape::Parallelogram { e1, e2, .. } => e1.cross(e2).length(),
+            Shape::Triangle { e1, e2, .. } => 0.5 * length(e1.cross(e2)),
+            Shape::Parallelogram { e1, e2, .. } => length(e1.cross(e2)),
             Shape::Sphere { radius, .. } => 4.0 * PI * radius * radius,
         }
     }
@@ -108,7 +108,8 @@ impl Shape {
         }
     }
 
-    /// A point uniformly distributed over the surface; `pdf` is `1 / area`.
+    /// A point uniformly distributed over the surface; `pdf` is `1 / area` (0 where that is not
+    /// a finite float: a shape of zero or subnormal area).
     pub fn sample_area(&self, u: Vec2) -> Sample<SurfacePoint> {
         let value = match *self {
             Shape::Triangle { p0, e1, e2 } => {
@@ -121,19 +122,34 @@ impl Shape {
                 center + radius * sampling::square_to_uniform_sphere(u),
             ),
         };
+        // A shape of zero area, or one so small that `1 / area` overflows (a sliver of size
+        // 1e-16), has no density f32 can hold: pdf 0, no usable sample. (The infinite pdf it
+        // had became NaN once multiplied by a distance of 0.)
+        let pdf = 1.0 / self.area();
         Sample {
             value,
-            pdf: 1.0 / self.area(),
+            pdf: if pdf.is_finite() { pdf } else { 0.0 },
         }
     }
 }
 
-/// Moeller-Trumbore for triangles (`triangle`) and parallelograms (`!triangle`).
+/// Moeller-Trumbore for triangles (`triangle`) and parallelograms (`!triangle`); degenerate
+/// shapes ([`is_degenerate`]) are never hit.
+///
+/// In f32 the test is defined where its products of three lengths (`det` and the numerators
+/// of `u`, `v` and `t`, the ray's `|d|` among the lengths: shadow rays are not unit length)
+/// are normal floats: shapes from ~3e-13 to ~1e12 (and, for unit rays, to ~1e19). Beyond
+/// that it reports a miss instead of what the lost digits leave: at scale 1e13 a numerator
+/// overflowed to `inf - inf = NaN` and a hit with NaN surface coordinates was reported, at
+/// 3e-14 a subnormal `t` numerator put the hit 500 times its error bound off the plane
+/// (`tests/stress_geometry.rs`). Inside, the arithmetic is the usual one, bit for bit.
+/// (Rescuing the extreme scales by an exact rearrangement of the computation on a cold path
+/// cost 40% of the Cornell box's ray throughput in `benches/rays.rs`.)
 #[inline(always)]
 fn intersect_planar(p0: Vec3, e1: Vec3, e2: Vec3, triangle: bool, ray: &Ray) -> Option<ShapeHit> {
     let pvec = ray.d.cross(e2);
     let det = e1.dot(pvec);
-    if det == 0.0 || !det.is_finite() {
+    if !normal_float(det.abs()) {
         return None;
     }
     let inv_det = 1.0 / det;
@@ -144,11 +160,18 @@ fn intersect_planar(p0: Vec3, e1: Vec3, e2: Vec3, triangle: bool, ray: &Ray) -> 
     }
     let qvec = tvec.cross(e1);
     let v = ray.d.dot(qvec) * inv_det;
-    if v < 0.0 || (if triangle { u + v > 1.0 } else { v > 1.0 }) {
+    // `contains` rejects a NaN `v` too (an overflowed numerator), which `v < 0 || v > 1` let
+    // through.
+    if !(0.0..=1.0).contains(&v) || (triangle && u + v > 1.0) {
         return None;
     }
-    let t = e2.dot(qvec) * inv_det;
-    if t > 0.0 && t < ray.t_max {
+    let t_num = e2.dot(qvec);
+    if t_num.abs() < T_NUM_MIN {
+        // Subnormal: its digits are lost (or the origin is within 1e-37 of the plane).
+        return None;
+    }
+    let t = t_num * inv_det;
+    if t > 0.0 && t < ray.t_max && !is_degenerate(e1, e2) {
         Some(ShapeHit {
             t,
             uv: Vec2::new(u, v),
@@ -156,6 +179,34 @@ fn intersect_planar(p0: Vec3, e1: Vec3, e2: Vec3, triangle: bool, ray: &Ray) -> 
     } else {
         None
     }
+}
+
+/// The smallest `|t numerator|` used: `2^-125`, twice the smallest normal float, so that the
+/// terms it sums, where they matter, are normal floats with their full precision.
+const T_NUM_MIN: f32 = f32::from_bits(2 << 23);
+
+/// Planar shapes whose edges make an angle with `sin` below this are degenerate: never hit.
+///
+/// Each component of `e1 x e2` computed in f32 is off by up to about `2 u |e1| |e2|`
+/// (`u = 2^-24`), so below `sin = gamma(6)` the computed normal, and with it Moeller-Trumbore's
+/// `det`, is rounding noise.
+const MIN_SIN_ANGLE: f32 = gamma(6);
+
+/// Whether the planar shape with edges `e1`, `e2` is degenerate: zero area (collinear or
+/// coincident vertices, a zero edge) or a sliver whose edge angle has `sin` below
+/// [`MIN_SIN_ANGLE`]. Decided in f64, where the cross product of f32 edges is exact to
+/// `2^-53` and nothing overflows, so that it is a property of the shape at any scale.
+///
+/// `det = e1 . (d x e2)` cannot tell: its rounding leaves it nonzero for exactly parallel
+/// edges, and such a parallelogram was hit (at a point whose normal was NaN); a sliver with
+/// `sin = 4e-9` was hit by a ray passing 1e8 of its size away (`tests/stress_geometry.rs`).
+// Not inlined: it runs only for a candidate hit, and inlined into the BVH's loop its f64
+// code slowed the Cornell box's rays by 40% (benches/rays.rs).
+#[inline(never)]
+fn is_degenerate(e1: Vec3, e2: Vec3) -> bool {
+    let (a, b) = (e1.as_dvec3(), e2.as_dvec3());
+    let min_sin = MIN_SIN_ANGLE as f64;
+    a.cross(b).length_squared() <= min_sin * min_sin * a.length_squared() * b.length_squared()
 }
 
 /// The point `p0 + u e1 + v e2`, computed from the surface coordinates (not from the ray) so
@@ -167,20 +218,48 @@ fn intersect_planar(p0: Vec3, e1: Vec3, e2: Vec3, triangle: bool, ray: &Ray) -> 
 /// which in distance from the plane is `gamma(8) |o - p0| / sin(angle between e1, e2)`, with
 /// `|o - p0| <= |e1| + |e2|`. Without that term a ray spawned from a thin triangle (0.4
 /// degrees) in a near-grazing direction re-hit it (found by `tests/robust_origins.rs`).
+///
+/// Lengths and the normal are computed from vectors scaled by their largest component
+/// ([`length`], [`direction`]): at scale 1e10 the squared length of `e1 x e2` overflowed, and
+/// `normalize` returned the zero vector as the normal. A zero-area shape (which
+/// [`intersect_planar`] never reports) still gets a finite unit normal.
 fn planar_point(p0: Vec3, e1: Vec3, e2: Vec3, uv: Vec2) -> SurfacePoint {
     let a = uv.x * e1;
     let b = uv.y * e2;
     let p = p0 + a + b;
     let cross = e1.cross(e2);
-    let (l1, l2, lc) = (e1.length(), e2.length(), cross.length());
-    let inv_sin = if lc > 0.0 { l1 * l2 / lc } else { 1.0 };
+    let (l1, l2, lc) = (length(e1), length(e2), length(cross));
+    // Capped where the shape becomes degenerate (never hit), so that the bound stays finite.
+    let inv_sin = if lc > 0.0 {
+        (l1 * l2 / lc).min(1.0 / MIN_SIN_ANGLE)
+    } else {
+        1.0
+    };
     let error =
         gamma(7) * (p0.abs() + a.abs() + b.abs()).max_element() + gamma(8) * (l1 + l2) * inv_sin;
-    SurfacePoint {
-        p,
-        n: cross.normalize(),
-        uv,
-        error,
+    let n = direction(cross)
+        .or_else(|| {
+            direction(e1)
+                .or(direction(e2))
+                .map(|e| e.any_orthonormal_vector())
+        })
+        .unwrap_or(Vec3::Z);
+    SurfacePoint { p, n, uv, error }
+}
+
+/// The Euclidean length of `v`; where `|v|^2` is not a normal float (components above ~1e19
+/// or below ~1e-19) computed after dividing `v` by its largest component, so that it neither
+/// overflows nor underflows (in the normal range it is `length`, bit for bit).
+fn length(v: Vec3) -> f32 {
+    let len_sq = v.length_squared();
+    if normal_float(len_sq) {
+        return len_sq.sqrt();
+    }
+    let m = v.abs().max_element();
+    if m > 0.0 && m.is_finite() {
+        m * (v / m).length()
+    } else {
+        m
     }
 }
 
