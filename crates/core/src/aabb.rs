@@ -39,6 +39,22 @@ impl Aabb {
         }
     }
 
+    /// The box grown by one ulp on every side (the empty box stays empty).
+    ///
+    /// A box computed from rounded corners (`center - r`, `p0 + e1`) can miss a sliver of the
+    /// exact shape, up to half an ulp wide; rounding outwards covers it.
+    pub fn rounded_out(self) -> Aabb {
+        if self.is_empty() {
+            return self;
+        }
+        let down = |v: Vec3| Vec3::new(v.x.next_down(), v.y.next_down(), v.z.next_down());
+        let up = |v: Vec3| Vec3::new(v.x.next_up(), v.y.next_up(), v.z.next_up());
+        Aabb {
+            min: down(self.min),
+            max: up(self.max),
+        }
+    }
+
     /// True for the empty box.
     pub fn is_empty(&self) -> bool {
         self.min.x > self.max.x || self.min.y > self.max.y || self.min.z > self.max.z

@@ -64,9 +64,14 @@ pub struct SurfacePoint {
 }
 
 impl Shape {
-    /// The smallest axis-aligned box around the shape.
+    /// An axis-aligned box around the shape: the smallest one through its rounded corners,
+    /// grown by one ulp so that it contains the exact shape.
+    ///
+    /// Without the ulp, a sphere smaller than half an ulp of its centre had a box of zero
+    /// width that the exact sphere stuck out of, and the BVH culled rays that the sphere test
+    /// hits (`tests/stress_geometry.rs`).
     pub fn bounds(&self) -> Aabb {
-        match *self {
+        let b = match *self {
             Shape::Triangle { p0, e1, e2 } => Aabb::from_point(p0).grow(p0 + e1).grow(p0 + e2),
             Shape::Parallelogram { p0, e1, e2 } => Aabb::from_point(p0)
                 .grow(p0 + e1)
@@ -76,7 +81,8 @@ impl Shape {
                 min: center - Vec3::splat(radius),
                 max: center + Vec3::splat(radius),
             },
-        }
+        };
+        b.rounded_out()
     }
 
     /// Surface area.
