@@ -100,6 +100,27 @@ pub fn square_to_uniform_cone_pdf(w: Vec3, cos_theta_max: f32) -> f32 {
     }
 }
 
+/// A uniform direction in the cone around `+z` of half-angle `theta_max`, given by
+/// `one_minus_cos = 1 - cos(theta_max)` instead of the cosine.
+///
+/// For a narrow cone (`theta_max` below ~2.4e-4, where `1 - cos` is below half an ulp of 1)
+/// the cosine itself rounds to 1 in f32, so [`square_to_uniform_cone`] cannot even be told
+/// the cone's size, and for somewhat wider ones it is quantised; here `1 - z` and
+/// `sin^2 = (1 - z)(1 + z)` are computed without cancellation.
+pub fn square_to_uniform_cone_narrow(u: Vec2, one_minus_cos: f32) -> Vec3 {
+    let h = u.x * one_minus_cos;
+    let z = 1.0 - h;
+    let r = (h * (2.0 - h)).max(0.0).sqrt();
+    let phi = 2.0 * PI * u.y;
+    Vec3::new(r * phi.cos(), r * phi.sin(), z)
+}
+
+/// Density of [`square_to_uniform_cone_narrow`] in solid angle, inside the cone:
+/// `1 / (2 pi (1 - cos_theta_max))`.
+pub fn square_to_uniform_cone_narrow_pdf(one_minus_cos: f32) -> f32 {
+    1.0 / (2.0 * PI * one_minus_cos)
+}
+
 /// Uniform barycentric coordinates `(b1, b2)` on a triangle (`b0 = 1 - b1 - b2`), by folding
 /// the square along its diagonal.
 pub fn square_to_uniform_triangle(u: Vec2) -> Vec2 {

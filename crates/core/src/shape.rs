@@ -393,27 +393,54 @@ fn sphere_point(center: Vec3, radius: f32, p_approx: Vec3) -> SurfacePoint {
     }
 }
 
+/// The cone that a sphere subtends from `p`: its axis (unit, towards the centre), the
+/// distance to the centre and `1 - cos(theta_max)`; `None` when `p` is inside the sphere or
+/// on it (within a relative 1e-4 of the squared radius: then area sampling must be used).
+///
+/// `1 - cos(theta_max)` is computed as `sin^2 / (1 + cos)`, `sin = r / dist`, not by
+/// subtracting the cosine from 1: for spheres smaller than ~1.7e-4 of their distance
+/// (`sin^2` below half an ulp of 1) the cosine rounded to 1, and the density
+/// `1 / (2 pi (1 - cos))` was infinite (a sphere light of radius 0.01 seen from 100 could not
+/// be sampled); above that it was quantised, off by up to 8% at 1e-3 and 1% at 3e-3 (a
+/// sphere of radius 0.03 seen from 10), and the cone sampled was not the one the sphere
+/// subtends, which biased light sampling.
+fn sphere_cone(center: Vec3, radius: f32, p: Vec3) -> Option<(Vec3, f32, f32)> {
+    let to_center = center - p;
+    let dist = length(to_center);
+    let sin_max = radius / dist;
+    let sin2_max = sin_max * sin_max;
+    if sin2_max.is_nan() || sin2_max >= 1.0 / (1.0 + 1e-4) {
+        return None;
+    }
+    let cos_max = (1.0 - sin2_max).sqrt();
+    let axis = direction(to_center)?;
+    Some((axis, dist, sin2_max / (1.0 + cos_max)))
+}
+
+/// The density of a cone with `1 - cos(theta_max) = one_minus_cos`, or 0 if it is too narrow
+/// for f32 to express (solid angle below ~1e-39 sr, a sphere below ~1e-19 of its distance):
+/// its density is infinite, which no estimator can divide by, so no sample of it can be used.
+/// 0 is then the density of the samples that are actually used, which keeps MIS consistent:
+/// BSDF sampling, the only strategy that can still find such a sphere, gets its full weight.
+fn cone_pdf(one_minus_cos: f32) -> f32 {
+    let pdf = sampling::square_to_uniform_cone_narrow_pdf(one_minus_cos);
+    if pdf.is_finite() { pdf } else { 0.0 }
+}
+
 /// Samples a direction from `p` towards the sphere, uniformly within the cone it subtends
 /// (more efficient than area sampling for small or distant spheres).
 ///
 /// Returns the sphere point hit and the density in solid angle, or `None` when `p` is inside
-/// the sphere (then area sampling must be used).
+/// the sphere (then area sampling must be used). The density is 0 (no usable sample) for a
+/// cone too narrow for f32, see [`cone_pdf`].
 pub fn sample_sphere_cone(
     center: Vec3,
     radius: f32,
     p: Vec3,
     u: Vec2,
 ) -> Option<Sample<SurfacePoint>> {
-    let to_center = center - p;
-    let dist_sq = to_center.length_squared();
-    if dist_sq <= radius * radius * (1.0 + 1e-4) {
-        return None;
-    }
-    let dist = dist_sq.sqrt();
-    let axis = to_center / dist;
-    let sin2_max = radius * radius / dist_sq;
-    let cos_max = (1.0 - sin2_max).max(0.0).sqrt();
-    let local = sampling::square_to_uniform_cone(u, cos_max);
+    let (axis, dist, one_minus_cos) = sphere_cone(center, radius, p)?;
+    let local = sampling::square_to_uniform_cone_narrow(u, one_minus_cos);
     let frame = crate::frame::Frame::from_normal(axis);
     let wi = frame.to_world(local).normalize();
     let ray = Ray::new(p, wi);
@@ -424,19 +451,15 @@ pub fn sample_sphere_cone(
     let point = sphere_point(center, radius, p + t * wi);
     Some(Sample {
         value: point,
-        pdf: sampling::square_to_uniform_cone_pdf(local, cos_max),
+        pdf: cone_pdf(one_minus_cos),
     })
 }
 
 /// Density in solid angle of [`sample_sphere_cone`] for a direction that hits the sphere, or
 /// `None` if `p` is inside the sphere.
 pub fn sphere_cone_pdf(center: Vec3, radius: f32, p: Vec3) -> Option<f32> {
-    let dist_sq = (center - p).length_squared();
-    if dist_sq <= radius * radius * (1.0 + 1e-4) {
-        return None;
-    }
-    let cos_max = (1.0 - radius * radius / dist_sq).max(0.0).sqrt();
-    Some(1.0 / (2.0 * PI * (1.0 - cos_max)))
+    let (_, _, one_minus_cos) = sphere_cone(center, radius, p)?;
+    Some(cone_pdf(one_minus_cos))
 }
 
 #[cfg(test)]
