@@ -136,15 +136,16 @@ pub fn square_to_uniform_triangle(u: Vec2) -> Vec2 {
 /// seen from `p` along the unit direction `wi`, into a density with respect to solid angle:
 /// `p_w = p_A |p - p_light|^2 / |cos(theta_light)|`.
 ///
-/// Returns 0 when the light surface is seen exactly edge-on.
+/// Returns 0 when the light surface is seen exactly edge-on, and whenever the density is not a
+/// finite float: no estimator can divide by it, so no sample with it is used, and 0 is then
+/// the density of the samples that are (MIS gives the other strategy its full weight).
 pub fn area_to_solid_angle(pdf_area: f32, dist_sq: f32, n_light: Vec3, wi: Vec3) -> f32 {
     // EXERCISE: area_to_solid_angle
     let cos_light = n_light.dot(wi).abs();
-    if cos_light <= 0.0 {
-        0.0
-    } else {
-        pdf_area * dist_sq / cos_light
-    }
+    let pdf = pdf_area * dist_sq / cos_light;
+    // Edge-on (`x / 0 = inf`), a light whose area underflowed (`1 / area = inf`), a tiny light
+    // seen from far away (overflow), or a light point at distance 0 (`0 * inf = NaN`).
+    if pdf.is_finite() { pdf } else { 0.0 }
     // EXERCISE_END
 }
 // ANCHOR_END: area_to_solid_angle
