@@ -286,7 +286,7 @@ fn check_sample(m: &Material, bsdf: &Bsdf, wo: Vec3, s: &BsdfSample) -> Result<(
 
 proptest! {
     #![proptest_config(ProptestConfig {
-        cases: 30000,
+        cases: 100000,
         rng_seed: RngSeed::Fixed(0x5bdf_0001),
         ..ProptestConfig::default()
     })]
