@@ -1,15 +1,13 @@
 //! Cross-stage agreement: where two stages have the same expected image, their renders agree
 //! statistically (per-pixel Z-tests at alpha = 0.01, and image means within 4 standard
-//! errors).
+//! errors). Every render goes through the stages' entries, as `pt render` does.
 //!
 //! With alpha = 0.01 a correct pair accepts 99% of pixel channels on average; requiring 97%
 //! over >= 3072 channels fails a correct pair with probability below 1e-6 (binomial tail).
 
-use mc_estimator::{DirectLighting, Heuristic, Strategy};
 use pt_core::builtin;
-use pt_core::light::LightSelect;
-use pt_tests::{agreement, render_with};
-use whitted::{GlassMode, Whitted};
+use pt_core::render::RenderSettings;
+use pt_tests::{agreement, render_stage};
 
 /// Whitted's tracer on scenes without mirrors or glass is stage 1's direct lighting: it must
 /// agree with the MIS estimator (a different estimator of the same image).
@@ -21,17 +19,9 @@ fn whitted_agrees_with_direct_lighting_without_specular_surfaces() {
         builtin::many_lights(),
     ] {
         assert!(!scene.features.delta_bsdfs);
-        let w = Whitted {
-            max_depth: 5,
-            light_samples: 1,
-            glass: GlassMode::Both,
-        };
-        let d = DirectLighting {
-            strategy: Strategy::Mis(LightSelect::Power, Heuristic::Power),
-            samples: 1,
-        };
-        let a = render_with(&scene, &w, 32, 32, 64, 0);
-        let b = render_with(&scene, &d, 32, 32, 64, 0);
+        let settings = RenderSettings::new(32, 32, 64);
+        let a = render_stage("whitted", "--max-depth 5", &scene, &settings);
+        let b = render_stage("mc-estimator", "--strategy mis", &scene, &settings);
         let ag = agreement(&a.film, &b.film);
         assert!(ag.accepted >= 0.97, "{}: {ag:?}", scene.name);
         assert!(ag.mean_z < 4.0, "{}: {ag:?}", scene.name);
@@ -39,10 +29,10 @@ fn whitted_agrees_with_direct_lighting_without_specular_surfaces() {
 }
 
 /// Stages 3 and 4 on `cornell` at equal max depth (5): Kajiya, direct + indirect, iterative
-/// NEE-only and iterative MIS against a shared reference (iterative MIS, 8192 spp). Per-pixel
-/// Z-test with Sidak correction over the 24x24x3 pixel channels (alpha = 0.01 overall:
-/// critical |z| = 4.45); pass when at least 99% of channels accept; image means within 4
-/// standard errors.
+/// NEE-only and iterative MIS against a shared reference (iterative MIS, 8192 spp, another
+/// seed). Per-pixel Z-test with Sidak correction over the 24x24x3 pixel channels
+/// (alpha = 0.01 overall: critical |z| = 4.45); pass when at least 99% of channels accept;
+/// image means within 4 standard errors.
 ///
 /// Kajiya gets 8192 spp: where the box is lit only indirectly its estimate is dominated by
 /// rare paths that happen to hit the small light, and at 2048 spp the sample variance misses
@@ -50,28 +40,35 @@ fn whitted_agrees_with_direct_lighting_without_specular_surfaces() {
 /// pixels match the reference).
 #[test]
 fn path_tracers_agree_on_cornell() {
-    use iterative_pt::{PathTracer, Sampling};
-    use pt_core::Integrator;
-    use recursive_pt::{DirectIndirect, Kajiya};
     let scene = builtin::cornell();
-    let (w, h, d) = (24, 24, 5);
-    let reference = render_with(&scene, &PathTracer::new(d, Sampling::Mis), w, h, 8192, 0);
+    let (w, h) = (24, 24);
+    let reference_settings = RenderSettings {
+        seed: 1,
+        ..RenderSettings::new(w, h, 8192)
+    };
+    let reference = render_stage(
+        "iterative-pt",
+        "--sampling mis --max-depth 5",
+        &scene,
+        &reference_settings,
+    );
     let n = (w * h * 3) as f64;
     let alpha_pixel = 1.0 - (1.0f64 - 0.01).powf(1.0 / n);
     assert!(
         (alpha_pixel - 5.8e-6).abs() < 1e-6,
         "critical value below assumes alpha {alpha_pixel}"
     );
-    let candidates: [(Box<dyn Integrator>, u32); 4] = [
-        (Box::new(Kajiya { max_depth: d }), 8192),
-        (Box::new(DirectIndirect::new(d)), 512),
-        (Box::new(PathTracer::new(d, Sampling::NeeOnly)), 512),
-        (Box::new(PathTracer::new(d, Sampling::Mis)), 512),
+    let candidates = [
+        ("recursive-pt", "--integrator kajiya", 8192),
+        ("recursive-pt", "--integrator direct-indirect", 512),
+        ("iterative-pt", "--sampling nee", 512),
+        ("iterative-pt", "--sampling mis", 512),
     ];
-    for (i, spp) in candidates {
-        let r = pt_tests::render_with(&scene, i.as_ref(), w, h, spp, 0);
+    for (stage, options, spp) in candidates {
+        let options = format!("{options} --max-depth 5");
+        let r = render_stage(stage, &options, &scene, &RenderSettings::new(w, h, spp));
         let ag = pt_tests::agreement_at(&r.film, &reference.film, 4.45);
-        assert!(ag.accepted >= 0.99, "{}: {ag:?}", i.name());
-        assert!(ag.mean_z < 4.0, "{}: {ag:?}", i.name());
+        assert!(ag.accepted >= 0.99, "{stage} {options}: {ag:?}");
+        assert!(ag.mean_z < 4.0, "{stage} {options}: {ag:?}");
     }
 }

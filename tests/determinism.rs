@@ -1,6 +1,7 @@
 //! Rendering is deterministic: the same seed gives bit-identical images for any thread count.
 
 use pt_core::builtin;
+use pt_core::render::RenderSettings;
 use pt_core::sampling::square_to_cosine_hemisphere;
 use pt_core::{Integrator, Ray, Rgb, Sampler, Scene};
 use pt_tests::render_with;
@@ -49,14 +50,48 @@ fn one_and_two_threads_give_identical_images() {
 #[test]
 fn different_seeds_give_different_images() {
     let scene = builtin::cornell();
-    let settings = |seed| pt_core::render::RenderSettings {
-        width: 16,
-        height: 16,
-        spp: 4,
+    let settings = |seed| RenderSettings {
         seed,
         threads: 2,
+        ..RenderSettings::new(16, 16, 4)
     };
-    let a = pt_core::render::render(&scene, &AmbientOcclusion, &settings(1), &|_, _| {});
-    let b = pt_core::render::render(&scene, &AmbientOcclusion, &settings(2), &|_, _| {});
+    let a = pt_core::render::render(&scene, &AmbientOcclusion, &settings(1), &|_| {});
+    let b = pt_core::render::render(&scene, &AmbientOcclusion, &settings(2), &|_| {});
     assert_ne!(a.film, b.film);
+}
+
+/// Every variant of every stage the command line knows renders bit-identical images on one
+/// and on two threads (on `cornell-spheres`, which has mirrors, glass and diffuse walls, and
+/// on `env-sun` for the environment strategies), with the same ray counts.
+#[test]
+fn every_stage_is_deterministic_across_thread_counts() {
+    let scenes = [builtin::cornell_spheres(), builtin::env_sun()];
+    let mut compared = 0;
+    for entry in pt_cli::stages::STAGES {
+        for options in entry.stage.variants {
+            for scene in &scenes {
+                let settings = |threads| RenderSettings {
+                    threads,
+                    seed: 3,
+                    ..RenderSettings::new(20, 18, 2)
+                };
+                let Ok(mut one) = pt_tests::technique(entry.stage.name, options, scene) else {
+                    continue; // a variant that refuses the scene (e.g. env without one)
+                };
+                let mut two = pt_tests::technique(entry.stage.name, options, scene)
+                    .expect("the same parameters build twice");
+                let a = one.render(scene, &settings(1), &|_| {});
+                let b = two.render(scene, &settings(2), &|_| {});
+                let what = format!("{} {options} on {}", entry.stage.name, scene.name);
+                assert_eq!(a.film, b.film, "{what}");
+                assert_eq!(a.stats.rays, b.stats.rays, "{what}");
+                compared += 1;
+            }
+        }
+    }
+    let variants: usize = pt_cli::stages::STAGES
+        .iter()
+        .map(|e| e.stage.variants.len())
+        .sum();
+    assert!(compared >= variants, "only {compared} renders compared");
 }

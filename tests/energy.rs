@@ -1,19 +1,20 @@
-//! Energy conservation of the path tracers: random scenes of spheres and boxes with random
+//! Energy conservation of every stage that solves the rendering equation, in every variant:
+//! random scenes of spheres and boxes with random
 //! materials of albedo <= 1 inside a constant environment of radiance 1 and no other light.
 //! Nothing emits more than the environment, so no pixel may exceed 1 — tested as: no pixel
 //! mean exceeds 1 by more than 5 of its standard errors (plus 1e-4 for f32 rounding).
 
-use iterative_pt::{PathTracer, Sampling};
 use proptest::prelude::*;
 use pt_core::camera::CameraDesc;
 use pt_core::glam::{Affine3A, Quat, Vec3};
 use pt_core::light::Environment;
 use pt_core::material::{Material, Texture};
 use pt_core::mesh::{transform_shape, unit_cube_faces};
+use pt_core::render::RenderSettings;
 use pt_core::shape::Shape;
-use pt_core::{Integrator, Rgb, SceneBuilder};
-use pt_tests::render_with;
-use recursive_pt::{DirectIndirect, Kajiya};
+use pt_core::technique::Transport;
+use pt_core::{Rgb, SceneBuilder};
+use pt_tests::render_stage;
 
 fn material() -> impl Strategy<Value = Material> {
     prop_oneof![
@@ -66,17 +67,15 @@ proptest! {
         }
         b.environment(Environment::Constant { le: Rgb::WHITE });
         let scene = b.build();
-        let integrators: [Box<dyn Integrator>; 3] = [
-            Box::new(PathTracer::new(8, Sampling::Mis)),
-            Box::new(Kajiya { max_depth: 8 }),
-            Box::new(DirectIndirect::new(8)),
-        ];
-        for i in &integrators {
-            let r = render_with(&scene, i.as_ref(), 8, 8, 64, 0);
-            for (k, p) in r.film.pixels.iter().enumerate() {
-                for c in p.channels {
-                    let bound = 1.0 + 5.0 * c.standard_error() + 1e-4;
-                    prop_assert!(c.mean <= bound, "{} pixel {k}: {} +- {}", i.name(), c.mean, c.standard_error());
+        for entry in pt_cli::stages::STAGES.iter().filter(|e| e.stage.transport == Transport::Full) {
+            for options in entry.stage.variants {
+                let options = format!("{options} --max-depth 8");
+                let r = render_stage(entry.stage.name, &options, &scene, &RenderSettings::new(8, 8, 64));
+                for (k, p) in r.film.pixels.iter().enumerate() {
+                    for c in p.channels {
+                        let bound = 1.0 + 5.0 * c.standard_error() + 1e-4;
+                        prop_assert!(c.mean <= bound, "{} {options} pixel {k}: {} +- {}", entry.stage.name, c.mean, c.standard_error());
+                    }
                 }
             }
         }

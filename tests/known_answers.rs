@@ -1,136 +1,145 @@
-//! The shared known-answer suite: every stage, on scenes whose answer is known in closed form.
-//! A later stage keeps passing what earlier ones passed.
+//! The shared known-answer suite: every stage the command line knows, in every variant it
+//! lists, on scenes whose answer is known in closed form. A stage's [`Transport`] says which
+//! answers apply to it, so a later stage keeps passing what earlier ones passed without a
+//! line here.
 //!
-//! Tolerance: the mean of the samples lies within 4 standard errors of the answer (two-sided
-//! p = 6.3e-5 per check for a correct estimator), plus 1e-4 relative for f32 rounding where an
-//! estimator has zero variance. Seeds are fixed.
+//! Each check renders a small image through the stage's technique (as `pt render` does) and
+//! compares the mean of its pixel means with the answer. Tolerance: within 4 standard errors
+//! (two-sided p = 6.3e-5 per check for a correct estimator), plus 1e-4 relative for f32
+//! rounding where an estimator has zero variance. Seeds are fixed.
 
-use iterative_pt::{PathTracer, Sampling};
-use mc_estimator::{DirectLighting, Heuristic, Strategy};
 use pt_core::builtin::{self, PLANE_LIGHT_ALBEDO, plane_light_irradiance};
+use pt_core::camera::CameraDesc;
 use pt_core::glam::Vec3;
-use pt_core::light::LightSelect;
-use pt_core::{Estimate, Integrator, Ray, Sampler, Scene};
-use recursive_pt::{DirectIndirect, Kajiya};
-use whitted::{GlassMode, Whitted};
+use pt_core::material::Material;
+use pt_core::render::RenderSettings;
+use pt_core::technique::{StageError, Technique, Transport};
+use pt_core::{Rgb, Scene};
 
-/// Every integrator of stages 1 to 4 that estimates the full answer of a scene lit by
-/// area lights or a constant environment, with `max_depth` where it applies.
-fn integrators(max_depth: u32) -> Vec<Box<dyn Integrator>> {
-    let mut v: Vec<Box<dyn Integrator>> = Vec::new();
-    for name in Strategy::NAMES {
-        if name == "env" {
+/// Runs `check` on the technique of every variant of every stage whose transport is in
+/// `transports`, with `--max-depth depth` where the stage takes a depth. Variants that
+/// refuse the scene (an environment-only strategy without an environment) are skipped; at
+/// least one technique must run.
+fn for_every_technique(
+    scene: &Scene,
+    depth: u32,
+    transports: &[Transport],
+    mut check: impl FnMut(&str, &mut dyn Technique),
+) {
+    let mut ran = 0;
+    for entry in pt_cli::stages::STAGES {
+        let stage = &entry.stage;
+        if !transports.contains(&stage.transport) {
             continue;
         }
-        for select in [LightSelect::Uniform, LightSelect::Power] {
-            let strategy =
-                Strategy::from_name(name, select, Heuristic::Power).expect("listed names parse");
-            v.push(Box::new(DirectLighting {
-                strategy,
-                samples: 1,
-            }));
+        for options in stage.variants {
+            let options = if stage.takes("max-depth") {
+                format!("{options} --max-depth {depth}")
+            } else {
+                options.to_string()
+            };
+            let what = format!("{} {options} on {}", stage.name, scene.name);
+            match pt_tests::technique(stage.name, &options, scene) {
+                Ok(mut t) => check(&what, t.as_mut()),
+                Err(StageError::Unsuitable(_)) => continue,
+                Err(e) => panic!("{what}: {e}"),
+            }
+            ran += 1;
         }
     }
-    v.push(Box::new(Whitted {
-        max_depth,
-        light_samples: 1,
-        glass: GlassMode::Both,
-    }));
-    v.push(Box::new(Kajiya { max_depth }));
-    v.push(Box::new(DirectIndirect::new(max_depth)));
-    for sampling in [Sampling::Mis, Sampling::NeeOnly, Sampling::BsdfOnly] {
-        v.push(Box::new(PathTracer::new(max_depth, sampling)));
-    }
-    v
+    assert!(ran > 0, "no technique ran on {}", scene.name);
 }
 
-fn estimate_li(
-    integrator: &dyn Integrator,
+/// Renders `width` x `height` pixels at `spp` with seed `seed` and checks the image mean
+/// against `expected`.
+fn check_mean(
+    technique: &mut dyn Technique,
     scene: &Scene,
-    ray: &Ray,
-    n: u64,
-    seed: u64,
-) -> Estimate {
-    let mut k = 0;
-    Estimate::from_samples(n, || {
-        k += 1;
-        let mut s = Sampler::new(seed, 0, k);
-        integrator.li(ray, scene, &mut s).average() as f64
-    })
+    (width, height, spp, seed): (u32, u32, u32, u64),
+    expected: f64,
+    what: &str,
+) {
+    let settings = RenderSettings {
+        seed,
+        ..RenderSettings::new(width, height, spp)
+    };
+    let r = technique.render(scene, &settings, &|_| {});
+    let (mean, se) = r.film.mean_with_standard_error();
+    let tolerance = 4.0 * se + 1e-4 * expected.abs();
+    assert!(
+        (mean - expected).abs() <= tolerance,
+        "{what} ({}): {mean} +- {se} vs {expected}",
+        technique.name()
+    );
 }
 
-fn check(e: &Estimate, expected: f64, what: &str) {
-    let tolerance = 4.0 * e.standard_error() + 1e-4 * expected.abs();
-    assert!(
-        (e.mean - expected).abs() <= tolerance,
-        "{what}: {} +- {} vs {expected}",
-        e.mean,
-        e.standard_error()
-    );
+/// `scene` seen through a 2-degree camera at `(0, 0, 4)` aimed at the origin: every pixel
+/// sees the middle of the unit sphere of the furnace scenes.
+fn looking_at_the_sphere(mut scene: Scene) -> Scene {
+    scene.camera = CameraDesc {
+        from: Vec3::new(0.0, 0.0, 4.0),
+        to: Vec3::ZERO,
+        up: Vec3::Y,
+        fov_deg: 2.0,
+        lens_radius: 0.0,
+        focus_distance: 4.0,
+    };
+    scene
 }
 
 /// `furnace`: a convex diffuse sphere of albedo 0.8 in a constant environment of radiance 1
-/// reflects exactly 0.8, whatever the depth (its reflected rays never meet it again).
+/// reflects exactly 0.8, whatever the depth (its reflected rays never meet it again): 40 000
+/// samples per technique.
 #[test]
 fn furnace_sphere_reflects_its_albedo() {
-    let scene = builtin::furnace();
-    let ray = Ray::new(
-        Vec3::new(0.3, 0.2, 4.0),
-        Vec3::new(-0.05, -0.03, -1.0).normalize(),
-    );
-    for i in integrators(3) {
-        check(
-            &estimate_li(i.as_ref(), &scene, &ray, 40_000, 1),
-            0.8,
-            &i.name(),
-        );
-    }
+    let scene = looking_at_the_sphere(builtin::furnace());
+    let all = [Transport::Direct, Transport::Specular, Transport::Full];
+    for_every_technique(&scene, 3, &all, |what, t| {
+        check_mean(t, &scene, (8, 8, 625, 1), 0.8, what);
+    });
 }
 
 /// `plane-light`: the floor under the light's centre reflects `albedo E / pi` with the
 /// polygon-formula irradiance E; nothing else reflects (the lamp is black), so every depth
-/// gives the same answer.
+/// gives the same answer. A camera half a unit above that point looks straight down with a
+/// field of view of 0.5 degrees (the irradiance changes by less than 1e-5 relative across
+/// it): 102 400 samples per technique.
 #[test]
 fn plane_light_matches_the_polygon_formula() {
-    let scene = builtin::plane_light();
-    let ray = Ray::new(Vec3::new(0.0, 0.5, 0.0), Vec3::NEG_Y);
+    let mut scene = builtin::plane_light();
+    scene.camera = CameraDesc {
+        from: Vec3::new(0.0, 0.5, 0.0),
+        to: Vec3::ZERO,
+        up: Vec3::Z,
+        fov_deg: 0.5,
+        lens_radius: 0.0,
+        focus_distance: 0.5,
+    };
     let expected =
         PLANE_LIGHT_ALBEDO as f64 * plane_light_irradiance() as f64 / std::f64::consts::PI;
-    for i in integrators(4) {
-        check(
-            &estimate_li(i.as_ref(), &scene, &ray, 100_000, 2),
-            expected,
-            &i.name(),
-        );
-    }
+    let all = [Transport::Direct, Transport::Specular, Transport::Full];
+    for_every_technique(&scene, 4, &all, |what, t| {
+        check_mean(t, &scene, (8, 8, 1600, 2), expected, what);
+    });
 }
 
 /// `furnace-closed`: inside a closed sphere of albedo a emitting Le = 1, a path tracer with
 /// at most d bounces must give `(1 - a^(d+1)) / (1 - a)`, for d in {1, 2, 5, 50} and a in
-/// {0.5, 0.9}: the image mean of a 4x4 render at 256 spp.
+/// {0.5, 0.9}; direct lighting (and Whitted's tracer, which is direct lighting at diffuse
+/// surfaces) gives the first two terms, `1 + a`. The image mean of a 4x4 render at 256 spp.
 #[test]
 fn closed_furnace_sums_the_bounces() {
-    for a in [0.5f32, 0.9] {
+    for a in [0.5f64, 0.9] {
         let scene = builtin::load(&format!("furnace-closed:albedo={a}")).expect("valid parameters");
         for d in [1u32, 2, 5, 50] {
-            let expected = (1.0 - (a as f64).powi(d as i32 + 1)) / (1.0 - a as f64);
-            let path_tracers: Vec<Box<dyn Integrator>> = vec![
-                Box::new(Kajiya { max_depth: d }),
-                Box::new(DirectIndirect::new(d)),
-                Box::new(PathTracer::new(d, Sampling::Mis)),
-                Box::new(PathTracer::new(d, Sampling::NeeOnly)),
-                Box::new(PathTracer::new(d, Sampling::BsdfOnly)),
-            ];
-            for i in path_tracers {
-                let r = pt_tests::render_with(&scene, i.as_ref(), 4, 4, 256, 0);
-                let (mean, se) = r.film.mean_with_standard_error();
-                let tolerance = 4.0 * se + 1e-4 * expected;
-                assert!(
-                    (mean - expected).abs() <= tolerance,
-                    "{} a {a} d {d}: {mean} +- {se} vs {expected}",
-                    i.name()
-                );
-            }
+            let full = (1.0 - a.powi(d as i32 + 1)) / (1.0 - a);
+            for_every_technique(&scene, d, &[Transport::Full], |what, t| {
+                check_mean(t, &scene, (4, 4, 256, 0), full, &format!("{what} a {a}"));
+            });
+            let direct = [Transport::Direct, Transport::Specular];
+            for_every_technique(&scene, d, &direct, |what, t| {
+                check_mean(t, &scene, (4, 4, 256, 0), 1.0 + a, &format!("{what} a {a}"));
+            });
         }
     }
 }
@@ -141,52 +150,33 @@ fn closed_furnace_sums_the_bounces() {
 /// internal reflections, all of weight 1, so 1 once the few paths still inside the sphere
 /// after 50 bounces are negligible. Both are seen only after specular bounces, where light
 /// sampling finds nothing: the emission rule decides, and the `depth == 0` rule
-/// (`EmissionRule::CameraOnly`) sees black in the mirror.
+/// (`--emission camera-only`) sees black in the mirror.
 #[test]
 fn mirror_and_glass_spheres_in_a_furnace_show_the_environment() {
-    use pt_core::Rgb;
-    use pt_core::material::Material;
-    use recursive_pt::EmissionRule;
-
-    let sphere_in_furnace = builtin::furnace_with;
-    let ray = Ray::new(
-        Vec3::new(0.3, 0.2, 4.0),
-        Vec3::new(-0.05, -0.03, -1.0).normalize(),
-    );
-    let d = 50;
-    let camera_only = DirectIndirect {
-        emission: EmissionRule::CameraOnly,
-        ..DirectIndirect::new(d)
-    };
-    let path_tracers = || -> Vec<Box<dyn Integrator>> {
-        vec![
-            Box::new(Kajiya { max_depth: d }),
-            Box::new(DirectIndirect::new(d)),
-            Box::new(PathTracer::new(d, Sampling::Mis)),
-            Box::new(PathTracer::new(d, Sampling::NeeOnly)),
-            Box::new(PathTracer::new(d, Sampling::BsdfOnly)),
-        ]
-    };
-
-    let mirror = sphere_in_furnace(Material::Mirror {
+    let mirror = looking_at_the_sphere(builtin::furnace_with(Material::Mirror {
         reflectance: Rgb::splat(0.9),
-    });
-    let mut integrators = path_tracers();
-    integrators.push(Box::new(Whitted {
-        max_depth: d,
-        light_samples: 1,
-        glass: GlassMode::Both,
     }));
-    for i in integrators {
-        let e = estimate_li(i.as_ref(), &mirror, &ray, 1000, 3);
-        check(&e, 0.9, &format!("{} on a mirror", i.name()));
-    }
-    let e = estimate_li(&camera_only, &mirror, &ray, 1000, 3);
-    check(&e, 0.0, &format!("{} on a mirror", camera_only.name()));
+    let d = 50;
+    let specular = [Transport::Specular, Transport::Full];
+    for_every_technique(&mirror, d, &specular, |what, t| {
+        check_mean(t, &mirror, (4, 4, 64, 3), 0.9, what);
+    });
+    let mut camera_only = pt_tests::technique(
+        "recursive-pt",
+        "--integrator direct-indirect --emission camera-only --max-depth 50",
+        &mirror,
+    )
+    .expect("a valid stage 3 variant");
+    check_mean(
+        camera_only.as_mut(),
+        &mirror,
+        (4, 4, 64, 3),
+        0.0,
+        "camera-only",
+    );
 
-    let glass = sphere_in_furnace(Material::Dielectric { eta: 1.5 });
-    for i in path_tracers() {
-        let e = estimate_li(i.as_ref(), &glass, &ray, 20_000, 4);
-        check(&e, 1.0, &format!("{} on glass", i.name()));
-    }
+    let glass = looking_at_the_sphere(builtin::furnace_with(Material::Dielectric { eta: 1.5 }));
+    for_every_technique(&glass, d, &[Transport::Full], |what, t| {
+        check_mean(t, &glass, (4, 4, 1250, 4), 1.0, what);
+    });
 }

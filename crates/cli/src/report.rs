@@ -1,23 +1,33 @@
 //! What a render reports: the progress bar, the summary line and the `--stats` JSON.
 
 use indicatif::{ProgressBar, ProgressStyle};
+use pt_core::params::Params;
 use pt_core::render::{Render, RenderSettings};
 use serde::Serialize;
+use std::collections::BTreeMap;
 use std::io::IsTerminal;
+
+/// Steps of a progress bar from 0 to 1.
+const STEPS: u64 = 1000;
 
 /// A progress bar on stderr when it is a terminal; hidden otherwise.
 pub fn progress_bar(label: &str) -> ProgressBar {
     if !std::io::stderr().is_terminal() {
         return ProgressBar::hidden();
     }
-    let bar = ProgressBar::new(0);
+    let bar = ProgressBar::new(STEPS);
     bar.set_style(
-        ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} tiles {elapsed}/{eta}")
+        ProgressStyle::with_template("{msg} [{bar:40}] {percent}% {elapsed}/{eta}")
             .expect("the template is valid")
             .progress_chars("=> "),
     );
     bar.set_message(label.to_string());
     bar
+}
+
+/// Moves `bar` to `fraction` of the way (for a renderer's progress callback).
+pub fn advance(bar: &ProgressBar, fraction: f64) {
+    bar.set_position((fraction.clamp(0.0, 1.0) * STEPS as f64) as u64);
 }
 
 /// The fields of `--stats FILE.json`.
@@ -33,12 +43,14 @@ pub struct Stats<'a> {
     pub width: u32,
     /// Image height.
     pub height: u32,
-    /// Samples per pixel.
+    /// Samples per pixel rendered.
     pub spp: u32,
     /// Seed.
     pub seed: u64,
-    /// Maximum path depth asked for.
-    pub max_depth: u32,
+    /// Maximum path depth in bounces (`"unlimited"`), or `null` for stages without one.
+    pub max_depth: serde_json::Value,
+    /// Every parameter of the stage with the value used.
+    pub params: BTreeMap<&'static str, String>,
     /// Worker threads (0 = all cores).
     pub threads: usize,
     /// Wall-clock seconds of the render.
@@ -55,6 +67,8 @@ pub struct Stats<'a> {
     pub mean_rgb: [f64; 3],
     /// Samples dropped because they were NaN or infinite.
     pub nonfinite_samples: u64,
+    /// The technique's own counters (e.g. a learned structure's size).
+    pub details: BTreeMap<&'static str, f64>,
 }
 
 impl<'a> Stats<'a> {
@@ -64,19 +78,27 @@ impl<'a> Stats<'a> {
         integrator: &'a str,
         scene: &'a str,
         settings: &RenderSettings,
-        max_depth: u32,
+        params: &Params,
         render: &Render,
     ) -> Self {
         let st = &render.stats;
+        let max_depth = params.iter().find(|(name, _)| *name == "max-depth").map_or(
+            serde_json::Value::Null,
+            |(_, v)| match v.parse::<u64>() {
+                Ok(n) => n.into(),
+                Err(_) => v.into(),
+            },
+        );
         Stats {
             stage,
             integrator,
             scene,
             width: settings.width,
             height: settings.height,
-            spp: settings.spp,
+            spp: st.spp,
             seed: settings.seed,
             max_depth,
+            params: params.iter().map(|(n, v)| (n, v.to_string())).collect(),
             threads: settings.threads,
             seconds: st.seconds,
             samples_per_second: st.samples_per_second(),
@@ -85,6 +107,7 @@ impl<'a> Stats<'a> {
             shadow_rays: st.rays.shadow,
             mean_rgb: render.film.mean_rgb(),
             nonfinite_samples: st.nonfinite_samples,
+            details: st.details.iter().copied().collect(),
         }
     }
 

@@ -2,17 +2,25 @@
 
 use crate::error::{CliError, usage};
 use pt_core::Scene;
-use pt_core::builtin::{self, SCENES};
+use pt_core::builtin::{self, BUILTINS};
+use pt_core::params::{self, Style};
 use pt_core::scene_file::load_scene_file;
 use std::path::Path;
 
 /// Prints the built-in scenes with their descriptions.
 pub fn print_list() {
-    let width = SCENES.iter().map(|(n, _)| n.len()).max().unwrap_or(0);
-    for (name, about) in SCENES {
-        println!("{name:width$}  {about}");
+    let width = BUILTINS.iter().map(|b| b.name.len()).max().unwrap_or(0);
+    for b in BUILTINS {
+        println!("{:width$}  {}", b.name, b.summary);
     }
-    println!("\nParameters: furnace-closed:albedo=A,le=L (defaults 0.5 and 1).");
+    for b in BUILTINS.iter().filter(|b| !b.params.is_empty()) {
+        println!(
+            "\nParameters of {} (`--scene {}:key=value,...`):\n{}",
+            b.name,
+            b.name,
+            params::table_markdown(b.params, Style::KeyValue)
+        );
+    }
     println!(
         "Scene files: --scene FILE.toml (examples in scenes/; format in pt_core::scene_file)."
     );

@@ -1,14 +1,11 @@
 //! `pt tour`: every stage's pictures at a small budget, with an HTML gallery.
 
 use crate::error::CliError;
-use crate::report::{Stats, progress_bar};
-use crate::stages::{self, RecursiveArg, StageOptions};
+use crate::report::{Stats, advance, progress_bar};
+use crate::stages::{self, STAGES};
 use clap::Args;
-use mc_estimator::{Heuristic, Strategy};
-use pt_core::builtin::SCENES;
+use pt_core::builtin;
 use pt_core::image_io::{RgbImage, write_atomically};
-use pt_core::integrator::Aov;
-use pt_core::light::LightSelect;
 use pt_core::render::RenderSettings;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -40,89 +37,52 @@ impl Default for TourArgs {
 /// One picture of the tour.
 struct Entry {
     stage: &'static str,
-    variant: String,
+    /// Stage options, `--name value` pairs.
+    options: String,
     scene: &'static str,
-    options: StageOptions,
     spp: u32,
 }
 
-/// The pictures of the tour, stage by stage in lecture order.
-fn entries() -> Vec<Entry> {
-    let mut v = Vec::new();
-    for (scene, _) in SCENES {
-        for aov in Aov::ALL {
-            v.push(Entry {
-                stage: "debug",
-                variant: aov.name().to_string(),
-                scene,
-                options: StageOptions {
-                    aov,
-                    ..StageOptions::default()
-                },
-                spp: 4,
-            });
+impl Entry {
+    fn new(stage: &'static str, options: &str, scene: &'static str, spp: u32) -> Self {
+        Entry {
+            stage,
+            options: options.to_string(),
+            scene,
+            spp,
         }
     }
-    for (scene, _) in SCENES {
-        let strategy = Strategy::Mis(LightSelect::Power, Heuristic::Power);
-        v.push(Entry {
-            stage: "mc-estimator",
-            variant: strategy.name().to_string(),
-            scene,
-            options: StageOptions {
-                strategy,
-                ..StageOptions::default()
-            },
-            spp: 16,
-        });
+}
+
+/// The pictures of the tour, stage by stage in lecture order: the debug views and direct
+/// light of every scene, then each later stage on its lecture's scenes (at the depth each
+/// scene suggests, or the stage's default).
+fn entries() -> Vec<Entry> {
+    let mut v = Vec::new();
+    for scene in builtin::names() {
+        for aov in ["normals", "albedo", "distance"] {
+            v.push(Entry::new("debug", &format!("--aov {aov}"), scene, 4));
+        }
     }
-    for (scene, max_depth) in [("mirrors", 10), ("glass", 10), ("whitted", 10)] {
-        v.push(Entry {
-            stage: "whitted",
-            variant: format!("d{max_depth}"),
-            scene,
-            options: StageOptions {
-                max_depth,
-                light_samples: 4,
-                ..StageOptions::default()
-            },
-            spp: 8,
-        });
+    for scene in builtin::names() {
+        v.push(Entry::new("mc-estimator", "--strategy mis", scene, 16));
     }
-    for (scene, recursive) in [
-        ("cornell", RecursiveArg::Kajiya),
-        ("cornell", RecursiveArg::DirectIndirect),
-    ] {
-        v.push(Entry {
-            stage: "recursive-pt",
-            variant: match recursive {
-                RecursiveArg::Kajiya => "kajiya",
-                RecursiveArg::DirectIndirect => "direct-indirect",
-            }
-            .to_string(),
-            scene,
-            options: StageOptions {
-                recursive,
-                ..StageOptions::default()
-            },
-            spp: 16,
-        });
+    for scene in ["mirrors", "glass", "whitted"] {
+        v.push(Entry::new("whitted", "--light-samples 4", scene, 8));
+    }
+    for integrator in ["kajiya", "direct-indirect"] {
+        let options = format!("--integrator {integrator}");
+        v.push(Entry::new("recursive-pt", &options, "cornell", 16));
     }
     for scene in ["cornell", "glossy-lights", "env-sun", "whitted"] {
-        v.push(Entry {
-            stage: "iterative-pt",
-            variant: "mis".to_string(),
-            scene,
-            options: StageOptions::default(),
-            spp: 16,
-        });
+        v.push(Entry::new("iterative-pt", "--sampling mis", scene, 16));
     }
     v
 }
 
 struct Row {
     stage: &'static str,
-    variant: String,
+    technique: String,
     scene: &'static str,
     file: String,
     stats: String,
@@ -139,47 +99,41 @@ pub fn run(args: &TourArgs) -> Result<(), CliError> {
         let width = d.width.min(args.max_width.max(1));
         let height = (d.height as u64 * width as u64 / d.width as u64).max(1) as u32;
         let settings = RenderSettings {
-            width,
-            height,
-            spp: e.spp,
-            seed: 0,
             threads: args.threads,
+            ..RenderSettings::new(width, height, e.spp)
         };
-        let bar = progress_bar(&format!("{} {} {}", e.stage, e.variant, e.scene));
-        let progress = |done: usize, total: usize| {
-            bar.set_length(total as u64);
-            bar.set_position(done as u64);
-        };
-        let (render, integrator) =
-            stages::render(e.stage, &e.options, &scene, &settings, &progress)?;
+        let bar = progress_bar(&format!("{} {} {}", e.stage, e.options, e.scene));
+        let rendered = stages::render_with(e.stage, &e.options, &scene, &settings, &|f| {
+            advance(&bar, f)
+        })?;
         bar.finish_and_clear();
         let image = RgbImage {
             width,
             height,
-            data: render.film.to_rgb(),
+            data: rendered.render.film.to_rgb(),
         };
-        let exposure = if e.options.aov == Aov::Distance && e.stage == "debug" {
+        let exposure = if e.options == "--aov distance" {
             // Map the farthest hit to white.
             let max = image.data.iter().copied().fold(0.0f32, f32::max);
             if max > 0.0 { -max.log2() } else { 0.0 }
         } else {
             0.0
         };
-        let file = format!("{}/{}-{}.png", e.stage, e.scene, e.variant);
+        let file = format!("{}/{}-{}.png", e.stage, e.scene, rendered.name);
         let path = args.out_dir.join(&file);
         std::fs::create_dir_all(path.parent().expect("tour files live in a stage directory"))?;
         image.write(&path, exposure)?;
         let st = Stats::new(
             e.stage,
-            &integrator,
+            &rendered.name,
             e.scene,
             &settings,
-            e.options.max_depth,
-            &render,
+            &rendered.params,
+            &rendered.render,
         );
         rows.push(Row {
             stage: e.stage,
-            variant: e.variant,
+            technique: rendered.name.clone(),
             scene: e.scene,
             file,
             stats: st.summary(),
@@ -196,13 +150,13 @@ pub fn run(args: &TourArgs) -> Result<(), CliError> {
 
 fn print_table(rows: &[Row]) {
     println!(
-        "{:14} {:16} {:15} {:>9} {:>12}  file",
-        "stage", "variant", "scene", "seconds", "samples/s"
+        "{:14} {:26} {:15} {:>9} {:>12}  file",
+        "stage", "technique", "scene", "seconds", "samples/s"
     );
     for r in rows {
         println!(
-            "{:14} {:16} {:15} {:>9.3} {:>12.0}  {}",
-            r.stage, r.variant, r.scene, r.seconds, r.samples_per_second, r.file
+            "{:14} {:26} {:15} {:>9.3} {:>12.0}  {}",
+            r.stage, r.technique, r.scene, r.seconds, r.samples_per_second, r.file
         );
     }
 }
@@ -219,16 +173,16 @@ fn html(rows: &[Row]) -> String {
     for r in rows {
         if r.stage != current {
             current = r.stage;
-            let about = stages::STAGES
+            let about = STAGES
                 .iter()
-                .find(|st| st.name == r.stage)
-                .map_or("", |st| st.about);
+                .find(|e| e.stage.name == r.stage)
+                .map_or("", |e| e.stage.summary);
             let _ = writeln!(s, "<h2>{}</h2><p>{}</p>", r.stage, about);
         }
         let _ = writeln!(
             s,
             "<figure><img src=\"{}\" alt=\"{} {}\"><figcaption><b>{} / {}</b><br>{}</figcaption></figure>",
-            r.file, r.scene, r.variant, r.scene, r.variant, r.stats
+            r.file, r.scene, r.technique, r.scene, r.technique, r.stats
         );
     }
     s.push_str("</body></html>\n");

@@ -114,7 +114,40 @@ fn bad_input_exits_2_names_the_value_and_writes_nothing() {
             &["render", "--stage", "no-such-stage", "--out", "x.png"],
             "no-such-stage",
         ),
-        (&["render", "--aov", "colour", "--out", "x.png"], "colour"),
+        (
+            &[
+                "render", "--stage", "debug", "--aov", "colour", "--out", "x.png",
+            ],
+            "colour",
+        ),
+        (
+            &[
+                "render",
+                "--stage",
+                "whitted",
+                "--sampling",
+                "nee",
+                "--out",
+                "x.png",
+            ],
+            "stage 'whitted' takes no --sampling; it takes --max-depth, --light-samples, --glass",
+        ),
+        (
+            &[
+                "render",
+                "--stage",
+                "iterative-pt",
+                "--max-depth",
+                "unlimited",
+                "--out",
+                "x.png",
+            ],
+            "unlimited",
+        ),
+        (
+            &["render", "--max-depth", "-1", "--out", "x.png"],
+            "--max-depth -1",
+        ),
         (&["render", "--spp", "0", "--out", "x.png"], "--spp"),
         (&["render", "--spp", "1", "--out", "x.bmp"], "x.bmp"),
         (

@@ -5,57 +5,106 @@ use crate::color::Rgb;
 use crate::light::Environment;
 use crate::material::{Material, Texture};
 use crate::mesh::{transform_shape, unit_cube_faces};
+use crate::params::{Kind, Param, ParamError, Params, Style};
 use crate::scene::{Emission, MaterialId, RenderDefaults, Scene, SceneBuilder};
 use crate::shape::Shape;
 use crate::sky::{Sky, SkyParams};
 use glam::{Affine3A, Quat, Vec3};
 
-/// Built-in scene names with a one-line description, in the order `pt scenes` lists them.
-pub const SCENES: &[(&str, &str)] = &[
-    (
-        "cornell",
-        "Mitsuba 3's cornell_box(): two boxes, one area light; the benchmark scene",
-    ),
-    (
-        "cornell-spheres",
-        "the cornell box with a mirror and a glass sphere: its light seen in a mirror, through glass, and a caustic",
-    ),
-    (
-        "furnace",
-        "diffuse sphere (albedo 0.8) under a constant environment of radiance 1: 0.8 on the sphere, 1 elsewhere",
-    ),
-    (
-        "furnace-closed",
-        "camera inside a closed emitting diffuse sphere (albedo 0.5, Le 1): sum of 0.5^k for k <= depth",
-    ),
-    (
-        "plane-light",
-        "diffuse floor under a small square light: closed-form irradiance below the light's centre",
-    ),
-    (
-        "whitted",
-        "after Whitted 1980: glass and mirror spheres over a checkerboard, a point light, sky background",
-    ),
-    (
-        "env-sun",
-        "diffuse and glossy objects under a procedural sky with a sun: peaked environment lighting",
-    ),
-    (
-        "glossy-lights",
-        "Veach's MIS scene: four glossy plates of increasing roughness, four sphere lights of increasing size",
-    ),
-    (
-        "mirrors",
-        "three mirror spheres reflecting each other over a checkerboard: the Whitted depth sequence",
-    ),
-    (
-        "glass",
-        "a glass sphere and a glass slab before a checkerboard wall: refraction and internal reflection by depth",
-    ),
-    (
-        "many-lights",
-        "one bright light among 24 dim ones over a diffuse floor: light selection by power vs uniform",
-    ),
+/// A built-in scene: its name, what it is for, its parameters and its constructor.
+#[derive(Clone, Copy, Debug)]
+pub struct Builtin {
+    /// The name `--scene` takes.
+    pub name: &'static str,
+    /// What the scene is for, in one line.
+    pub summary: &'static str,
+    /// Its parameters (`name:key=value,...`), with their defaults.
+    pub params: &'static [Param],
+    /// Makes the scene from checked parameters.
+    pub build: fn(&Params) -> Scene,
+}
+
+/// Every built-in scene, in the order `pt scenes` lists them.
+pub const BUILTINS: &[Builtin] = &[
+    Builtin {
+        name: "cornell",
+        summary: "Mitsuba 3's cornell_box(): two boxes, one area light; the benchmark scene",
+        params: &[],
+        build: |_| cornell(),
+    },
+    Builtin {
+        name: "cornell-spheres",
+        summary: "the cornell box with a mirror and a glass sphere: its light seen in a mirror, through glass, and a caustic",
+        params: &[],
+        build: |_| cornell_spheres(),
+    },
+    Builtin {
+        name: "furnace",
+        summary: "diffuse sphere (albedo 0.8) under a constant environment of radiance 1: 0.8 on the sphere, 1 elsewhere",
+        params: &[],
+        build: |_| furnace(),
+    },
+    Builtin {
+        name: "furnace-closed",
+        summary: "camera inside a closed emitting diffuse sphere (albedo 0.5, Le 1): sum of albedo^k for k <= depth",
+        params: &[
+            Param {
+                name: "albedo",
+                kind: Kind::Number { min: 0.0, max: 1.0 },
+                default: "0.5",
+                help: "diffuse albedo of the sphere",
+            },
+            Param {
+                name: "le",
+                kind: Kind::Number { min: 0.0, max: 1e6 },
+                default: "1",
+                help: "radiance the sphere emits",
+            },
+        ],
+        build: |p| furnace_closed(p.number("albedo") as f32, p.number("le") as f32),
+    },
+    Builtin {
+        name: "plane-light",
+        summary: "diffuse floor under a small square light: closed-form irradiance below the light's centre",
+        params: &[],
+        build: |_| plane_light(),
+    },
+    Builtin {
+        name: "whitted",
+        summary: "after Whitted 1980: glass and mirror spheres over a checkerboard, a point light, sky background",
+        params: &[],
+        build: |_| whitted(),
+    },
+    Builtin {
+        name: "env-sun",
+        summary: "diffuse and glossy objects under a procedural sky with a sun: peaked environment lighting",
+        params: &[],
+        build: |_| env_sun(),
+    },
+    Builtin {
+        name: "glossy-lights",
+        summary: "Veach's MIS scene: four glossy plates of increasing roughness, four sphere lights of increasing size",
+        params: &[],
+        build: |_| glossy_lights(),
+    },
+    Builtin {
+        name: "mirrors",
+        summary: "three mirror spheres reflecting each other over a checkerboard: the Whitted depth sequence",
+        params: &[],
+        build: |_| mirrors(),
+    },
+    Builtin {
+        name: "glass",
+        summary: "a glass sphere and a glass slab before a checkerboard wall: refraction and internal reflection by depth",
+        params: &[],
+        build: |_| glass(),
+    },
+    Builtin {
+        name: "many-lights",
+        summary: "one bright light among 24 dim ones over a diffuse floor: light selection by power vs uniform",
+        params: &[],
+        build: |_| many_lights(),
+    },
 ];
 
 /// Why a built-in scene specification was refused.
@@ -67,106 +116,47 @@ pub enum BuiltinError {
         /// The name asked for.
         name: String,
     },
-    /// The scene has no such parameter.
-    #[error("scene '{scene}' has no parameter '{key}'{}", if known.is_empty() { " (it takes none)".to_string() } else { format!("; its parameters are: {}", known.join(", ")) })]
-    UnknownParameter {
+    /// A parameter was refused.
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    /// The parameter list is not `key=value,...`.
+    #[error("scene '{scene}': expected key=value, got '{text}'")]
+    Syntax {
         /// The scene.
         scene: String,
-        /// The parameter asked for.
-        key: String,
-        /// The parameters it has.
-        known: &'static [&'static str],
-    },
-    /// A parameter's value is malformed or out of range.
-    #[error("scene parameter '{key}={value}': {reason}")]
-    BadValue {
-        /// The parameter.
-        key: String,
-        /// Its value as given.
-        value: String,
-        /// What is wrong.
-        reason: String,
+        /// The malformed part.
+        text: String,
     },
 }
 
 /// The names of the built-in scenes, in listing order.
 pub fn names() -> Vec<&'static str> {
-    SCENES.iter().map(|(n, _)| *n).collect()
+    BUILTINS.iter().map(|b| b.name).collect()
+}
+
+/// The built-in scene called `name`, if there is one.
+pub fn find(name: &str) -> Option<&'static Builtin> {
+    BUILTINS.iter().find(|b| b.name == name)
 }
 
 /// The built-in scene given by `spec`: a name, optionally followed by parameters as
 /// `name:key=value,key=value` (e.g. `furnace-closed:albedo=0.9,le=2`).
 pub fn load(spec: &str) -> Result<Scene, BuiltinError> {
-    let (name, params) = match spec.split_once(':') {
-        Some((n, p)) => (n, p),
-        None => (spec, ""),
-    };
-    let mut values: Vec<(&str, &str)> = Vec::new();
-    for kv in params.split(',').filter(|kv| !kv.is_empty()) {
-        let (k, v) = kv.split_once('=').ok_or_else(|| BuiltinError::BadValue {
-            key: kv.to_string(),
-            value: String::new(),
-            reason: "expected key=value".into(),
-        })?;
-        values.push((k, v));
-    }
-    let known: &'static [&'static str] = match name {
-        "furnace-closed" => &["albedo", "le"],
-        _ => &[],
-    };
-    if let Some((k, _)) = values.iter().find(|(k, _)| !known.contains(k))
-        && SCENES.iter().any(|(n, _)| *n == name)
-    {
-        return Err(BuiltinError::UnknownParameter {
+    let (name, list) = spec.split_once(':').unwrap_or((spec, ""));
+    let builtin = find(name).ok_or_else(|| BuiltinError::UnknownScene {
+        name: name.to_string(),
+    })?;
+    let mut given = Vec::new();
+    for kv in list.split(',').filter(|kv| !kv.is_empty()) {
+        let (k, v) = kv.split_once('=').ok_or_else(|| BuiltinError::Syntax {
             scene: name.to_string(),
-            key: k.to_string(),
-            known,
-        });
+            text: kv.to_string(),
+        })?;
+        given.push((k.to_string(), v.to_string()));
     }
-    let number = |key: &str,
-                  default: f32,
-                  range: std::ops::RangeInclusive<f32>|
-     -> Result<f32, BuiltinError> {
-        let Some((_, v)) = values.iter().find(|(k, _)| *k == key) else {
-            return Ok(default);
-        };
-        let bad = |reason: String| BuiltinError::BadValue {
-            key: key.to_string(),
-            value: v.to_string(),
-            reason,
-        };
-        let x: f32 = v.parse().map_err(|_| bad("not a number".into()))?;
-        if range.contains(&x) {
-            Ok(x)
-        } else {
-            Err(bad(format!(
-                "must lie in [{}, {}]",
-                range.start(),
-                range.end()
-            )))
-        }
-    };
-    Ok(match name {
-        "cornell" => cornell(),
-        "cornell-spheres" => cornell_spheres(),
-        "furnace" => furnace(),
-        "furnace-closed" => furnace_closed(
-            number("albedo", 0.5, 0.0..=1.0)?,
-            number("le", 1.0, 0.0..=1e6)?,
-        ),
-        "plane-light" => plane_light(),
-        "whitted" => whitted(),
-        "env-sun" => env_sun(),
-        "glossy-lights" => glossy_lights(),
-        "mirrors" => mirrors(),
-        "glass" => glass(),
-        "many-lights" => many_lights(),
-        _ => {
-            return Err(BuiltinError::UnknownScene {
-                name: name.to_string(),
-            });
-        }
-    })
+    let owner = format!("scene '{name}'");
+    let params = Params::parse(&owner, builtin.params, &given, &[], Style::KeyValue)?;
+    Ok((builtin.build)(&params))
 }
 
 fn look_at(from: [f32; 3], to: [f32; 3], fov_deg: f32) -> CameraDesc {
@@ -244,12 +234,6 @@ pub fn cornell_spheres() -> Scene {
 /// defaults; returns the builder and the white wall material.
 fn cornell_shell(name: &str) -> (SceneBuilder, MaterialId) {
     let mut b = SceneBuilder::new(name, look_at([0.0, 0.0, 3.9], [0.0, 0.0, 0.0], 39.3077));
-    b.defaults(RenderDefaults {
-        width: 256,
-        height: 256,
-        spp: 64,
-        max_depth: 8,
-    });
     let white = b.material(Material::diffuse(Rgb::new(0.885809, 0.698859, 0.666422)));
     let red = b.material(Material::diffuse(Rgb::new(0.570068, 0.0430135, 0.0443706)));
     let green = b.material(Material::diffuse(Rgb::new(0.105421, 0.37798, 0.076425)));
@@ -303,8 +287,7 @@ pub fn furnace_with(material: Material) -> Scene {
     b.defaults(RenderDefaults {
         width: 64,
         height: 64,
-        spp: 64,
-        max_depth: 8,
+        ..RenderDefaults::default()
     });
     let m = b.material(material);
     b.shape(
@@ -330,8 +313,7 @@ pub fn furnace_closed(albedo: f32, le: f32) -> Scene {
     b.defaults(RenderDefaults {
         width: 32,
         height: 32,
-        spp: 64,
-        max_depth: 8,
+        ..RenderDefaults::default()
     });
     let m = b.material(Material::Diffuse {
         albedo: Texture::Constant(Rgb::splat(albedo)),
@@ -381,8 +363,7 @@ pub fn plane_light() -> Scene {
     b.defaults(RenderDefaults {
         width: 64,
         height: 64,
-        spp: 64,
-        max_depth: 8,
+        ..RenderDefaults::default()
     });
     let floor = b.material(Material::diffuse(Rgb::splat(PLANE_LIGHT_ALBEDO)));
     let black = b.material(Material::diffuse(Rgb::BLACK));
@@ -411,7 +392,7 @@ pub fn whitted() -> Scene {
         width: 320,
         height: 240,
         spp: 16,
-        max_depth: 10,
+        max_depth: Some(10),
     });
     whitted_stage(&mut b);
     let glass = b.material(Material::Dielectric { eta: 1.5 });
@@ -442,10 +423,8 @@ pub fn whitted() -> Scene {
 pub fn env_sun() -> Scene {
     let mut b = SceneBuilder::new("env-sun", look_at([0.0, 2.0, 6.0], [0.0, 0.8, 0.0], 50.0));
     b.defaults(RenderDefaults {
-        width: 256,
         height: 192,
-        spp: 64,
-        max_depth: 8,
+        ..RenderDefaults::default()
     });
     let ground = b.material(Material::diffuse(Rgb::splat(0.5)));
     let clay = b.material(Material::diffuse(Rgb::new(0.7, 0.3, 0.2)));
@@ -491,9 +470,7 @@ pub fn glossy_lights() -> Scene {
     let mut b = SceneBuilder::new("glossy-lights", camera);
     b.defaults(RenderDefaults {
         width: 384,
-        height: 256,
-        spp: 64,
-        max_depth: 8,
+        ..RenderDefaults::default()
     });
     let backdrop = b.material(Material::diffuse(Rgb::splat(0.4)));
     let lamp = b.material(Material::diffuse(Rgb::BLACK));
@@ -595,10 +572,10 @@ fn checker_wall(b: &mut SceneBuilder, z: f32) {
 pub fn mirrors() -> Scene {
     let mut b = SceneBuilder::new("mirrors", look_at([0.0, 1.4, 4.0], [0.0, 0.6, 0.0], 45.0));
     b.defaults(RenderDefaults {
-        width: 256,
         height: 192,
         spp: 16,
-        max_depth: 10,
+        max_depth: Some(10),
+        ..RenderDefaults::default()
     });
     whitted_stage(&mut b);
     checker_wall(&mut b, -1.8);
@@ -639,10 +616,10 @@ pub fn mirrors() -> Scene {
 pub fn glass() -> Scene {
     let mut b = SceneBuilder::new("glass", look_at([0.0, 1.2, 4.5], [0.0, 0.8, 0.0], 45.0));
     b.defaults(RenderDefaults {
-        width: 256,
         height: 192,
         spp: 16,
-        max_depth: 10,
+        max_depth: Some(10),
+        ..RenderDefaults::default()
     });
     whitted_stage(&mut b);
     checker_wall(&mut b, -1.5);
@@ -675,8 +652,7 @@ pub fn many_lights() -> Scene {
     b.defaults(RenderDefaults {
         width: 192,
         height: 128,
-        spp: 64,
-        max_depth: 8,
+        ..RenderDefaults::default()
     });
     let floor = b.material(Material::diffuse(Rgb::splat(0.6)));
     let lamp = b.material(Material::diffuse(Rgb::BLACK));
@@ -721,9 +697,9 @@ mod tests {
 
     #[test]
     fn every_listed_scene_loads() {
-        for (name, _) in SCENES {
+        for name in names() {
             let s = load(name).expect("listed scenes exist");
-            assert_eq!(s.name, *name);
+            assert_eq!(s.name, name);
             assert!(!s.prims.is_empty());
             assert!(s.features.has_emitters(), "{name} has no light");
         }
@@ -736,18 +712,23 @@ mod tests {
     #[test]
     fn parameters_are_parsed_and_checked() {
         assert!(load("furnace-closed:albedo=0.9").is_ok());
-        assert!(matches!(
-            load("furnace-closed:albedo=1.5"),
-            Err(BuiltinError::BadValue { .. })
-        ));
-        assert!(matches!(
-            load("furnace-closed:colour=1"),
-            Err(BuiltinError::UnknownParameter { .. })
-        ));
-        assert!(matches!(
-            load("cornell:x=1"),
-            Err(BuiltinError::UnknownParameter { .. })
-        ));
+        let message = |spec: &str| load(spec).expect_err(spec).to_string();
+        assert_eq!(
+            message("furnace-closed:albedo=1.5"),
+            "scene 'furnace-closed': albedo 1.5: must lie in [0, 1]"
+        );
+        assert_eq!(
+            message("furnace-closed:colour=1"),
+            "scene 'furnace-closed' takes no colour; it takes albedo, le"
+        );
+        assert_eq!(
+            message("cornell:x=1"),
+            "scene 'cornell' takes no x; it takes none"
+        );
+        assert_eq!(
+            message("cornell:x"),
+            "scene 'cornell': expected key=value, got 'x'"
+        );
     }
 
     #[test]

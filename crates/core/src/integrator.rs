@@ -1,22 +1,20 @@
 //! The one interface every stage implements, and the debug integrators.
 
 use crate::color::Rgb;
+use crate::params::{Kind, Param, Params};
 use crate::ray::Ray;
-use crate::render::RenderSettings;
 use crate::sampler::Sampler;
 use crate::scene::Scene;
+use crate::technique::{PerSample, Stage, StageError, Technique, Transport};
 
 /// An estimator of the radiance `Li` arriving at the camera along a ray.
 ///
-/// The renderer, the CLI and the benchmarks only see this trait, so every stage is run,
-/// compared and timed the same way.
+/// The per-sample level of the rendering interface: [`PerSample`](crate::PerSample) renders
+/// an image with it, so stages whose estimator works one camera sample at a time implement
+/// only this.
 pub trait Integrator: Sync {
     /// A short name for tables and file names.
     fn name(&self) -> String;
-
-    /// Per-render preparation before any `li` call (e.g. training passes); nothing by
-    /// default.
-    fn prepare(&mut self, _scene: &Scene, _settings: &RenderSettings) {}
 
     /// One sample of the radiance arriving along `ray` (from the scene towards its origin).
     fn li(&self, ray: &Ray, scene: &Scene, sampler: &mut Sampler) -> Rgb;
@@ -37,6 +35,9 @@ impl Aov {
     /// Every AOV, in the order `pt` lists them.
     pub const ALL: [Aov; 3] = [Aov::Normals, Aov::Albedo, Aov::Distance];
 
+    /// The names used on the command line, in the order of [`Aov::ALL`].
+    pub const NAMES: [&'static str; 3] = ["normals", "albedo", "distance"];
+
     /// The name used on the command line.
     pub fn name(self) -> &'static str {
         match self {
@@ -45,6 +46,30 @@ impl Aov {
             Aov::Distance => "distance",
         }
     }
+}
+
+/// The debug stage: no light transport, a property of the first hit.
+pub const DEBUG_STAGE: Stage = Stage {
+    name: "debug",
+    lecture: None,
+    summary: "no light transport: shows normals, albedo or distance of the first hit (--aov)",
+    transport: Transport::Nothing,
+    params: &[Param {
+        name: "aov",
+        kind: Kind::Choice(&Aov::NAMES),
+        default: "albedo",
+        help: "which surface property of the first hit to show",
+    }],
+    variants: &["--aov normals", "--aov albedo", "--aov distance"],
+    build: build_debug,
+};
+
+fn build_debug(params: &Params, _: &Scene) -> Result<Box<dyn Technique>, StageError> {
+    let aov = Aov::ALL
+        .into_iter()
+        .find(|a| a.name() == params.text("aov"))
+        .unwrap_or(Aov::Albedo);
+    Ok(Box::new(PerSample(DebugIntegrator { aov })))
 }
 
 /// Shows a property of the first surface hit: no light transport at all. Escaping rays

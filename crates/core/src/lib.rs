@@ -2,12 +2,16 @@
 //!
 //! Geometry ([`shape`], [`bvh`]), the [`camera`], the [`film`] and image files
 //! ([`image_io`]), the seeded [`sampler`], warps ([`sampling`]), materials ([`material`]),
-//! lights ([`light`], [`sky`]), scenes ([`scene`], [`builtin`], files in [`scene_file`]),
-//! the [`Integrator`] trait with the debug integrators, and the parallel [`render`]er.
+//! lights ([`light`], [`sky`]) and the choice among them ([`light_sampler`]), scenes
+//! ([`scene`], [`builtin`], files in [`scene_file`]), named parameters ([`params`]), the
+//! two levels of the rendering interface ([`Technique`] for a whole image, [`Integrator`]
+//! per sample, a lecture [`Stage`]'s entry) with the debug integrators, and the parallel
+//! [`render`]er.
 //!
 //! Data flows: scene file or built-in name -> [`SceneBuilder`] -> [`Scene`] (with its BVH)
-//! -> an [`Integrator`] called once per sample by [`render::render`] -> [`film::Film`] ->
-//! [`image_io::RgbImage`] -> PNG / EXR / PFM.
+//! -> a [`Stage`]'s [`Technique`] made from its parameters -> [`render::Renderer`] passes
+//! calling an [`Integrator`] once per sample -> [`film::Film`] -> [`image_io::RgbImage`] ->
+//! PNG / EXR / PFM.
 
 pub mod aabb;
 pub mod builtin;
@@ -21,11 +25,13 @@ pub mod frame;
 pub mod image_io;
 pub mod integrator;
 pub mod light;
+pub mod light_sampler;
 pub mod material;
 pub mod mesh;
 pub mod metrics;
 pub mod microfacet;
 pub mod optics;
+pub mod params;
 pub mod ray;
 pub mod render;
 pub mod sampler;
@@ -35,6 +41,7 @@ pub mod scene_file;
 pub mod shape;
 pub mod sky;
 pub mod stats;
+pub mod technique;
 
 pub use color::Rgb;
 pub use estimate::Estimate;
@@ -43,3 +50,4 @@ pub use integrator::Integrator;
 pub use ray::Ray;
 pub use sampler::Sampler;
 pub use scene::{Hit, Scene, SceneBuilder};
+pub use technique::{PerSample, Stage, Technique};

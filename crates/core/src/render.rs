@@ -1,45 +1,80 @@
-//! The parallel renderer: tiles over rayon, one seeded sampler per (pixel, sample).
+//! The parallel renderer: tiles over rayon, one seeded sampler per (pixel, sample), samples
+//! added to the film in passes.
+//!
+//! [`Renderer::pass`] adds a range of sample indices to every pixel of a [`Film`]; it is the
+//! building block of every [`Technique`](crate::technique::Technique): [`render`] runs a
+//! per-sample [`Integrator`] in one pass (or in passes until a time limit), a learning
+//! technique alternates passes with training. Each pixel's samples are added in sample
+//! order whatever the pass sizes, so an image is bit-identical for any thread count and any
+//! split into passes.
 
 use crate::camera::Camera;
+use crate::color::Rgb;
 use crate::film::{Film, PixelStats};
 use crate::integrator::Integrator;
+use crate::ray::Ray;
 use crate::sampler::Sampler;
 use crate::scene::Scene;
 use crate::stats::{self, RayCounts};
 use glam::Vec2;
 use rayon::prelude::*;
+use std::ops::Range;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 /// Edge length of a square render tile, in pixels.
 pub const TILE: u32 = 16;
 
+/// Reports progress as the fraction of the work done, in `[0, 1]`.
+pub type Progress<'a> = dyn Fn(f64) + Sync + 'a;
+
 /// What to render.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RenderSettings {
     /// Image width in pixels.
     pub width: u32,
     /// Image height in pixels.
     pub height: u32,
-    /// Samples per pixel.
+    /// Samples per pixel (with a time limit: at most this many).
     pub spp: u32,
     /// Seed of every random stream.
     pub seed: u64,
     /// Worker threads; 0 means one per core.
     pub threads: usize,
+    /// Stop adding samples once this many seconds have passed (progressive rendering);
+    /// `None` renders all `spp`.
+    pub time_limit: Option<f64>,
+}
+
+impl RenderSettings {
+    /// `width` x `height` at `spp` samples per pixel, seed 0, every core, no time limit.
+    pub fn new(width: u32, height: u32, spp: u32) -> Self {
+        RenderSettings {
+            width,
+            height,
+            spp,
+            seed: 0,
+            threads: 0,
+            time_limit: None,
+        }
+    }
 }
 
 /// What a render cost and what it dropped.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct RenderStats {
     /// Wall-clock seconds.
     pub seconds: f64,
+    /// Samples per pixel rendered (below the settings' `spp` when a time limit stopped it).
+    pub spp: u32,
     /// Samples taken (pixels x spp).
     pub samples: u64,
     /// Rays traced by kind.
     pub rays: RayCounts,
     /// Samples whose value was NaN or infinite: counted and left out of the film.
     pub nonfinite_samples: u64,
+    /// Counters of the technique's own (e.g. a learned structure's size), by name.
+    pub details: Vec<(&'static str, f64)>,
 }
 
 impl RenderStats {
@@ -63,7 +98,143 @@ pub struct Render {
     pub stats: RenderStats,
 }
 
-/// Renders `scene` with `integrator`; `progress(done, total)` is called after each tile.
+/// What one pass traced and dropped.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PassStats {
+    /// Rays traced by kind.
+    pub rays: RayCounts,
+    /// Samples that were NaN or infinite (left out of the film).
+    pub nonfinite_samples: u64,
+}
+
+/// Renders passes of samples of one scene at one resolution on a pool of threads.
+pub struct Renderer {
+    settings: RenderSettings,
+    camera: Camera,
+    tiles: Vec<(u32, u32)>,
+    pool: rayon::ThreadPool,
+}
+
+impl Renderer {
+    /// A renderer of `scene` with `settings` (resolution, seed, threads).
+    ///
+    /// # Panics
+    /// If the operating system refuses to start the worker threads.
+    pub fn new(scene: &Scene, settings: &RenderSettings) -> Self {
+        let s = settings;
+        let tiles = (0..s.height.div_ceil(TILE))
+            .flat_map(|ty| (0..s.width.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE)))
+            .collect();
+        Renderer {
+            settings: *settings,
+            camera: Camera::new(&scene.camera, s.width, s.height),
+            tiles,
+            pool: rayon::ThreadPoolBuilder::new()
+                .num_threads(s.threads)
+                .build()
+                .expect("a thread pool can be created"),
+        }
+    }
+
+    /// Number of tiles of a pass.
+    pub fn tile_count(&self) -> usize {
+        self.tiles.len()
+    }
+
+    /// Adds samples `samples` (indices, the same in every pixel) to every pixel of `film`.
+    ///
+    /// Each tile gets a fresh state from `new_tile`; `li(state, ray, sampler)` estimates the
+    /// radiance along a camera ray; the tiles' states are returned in tile order (row-major),
+    /// so merging them in that order is deterministic. `tile_done` is called after each tile.
+    ///
+    /// # Panics
+    /// If `film` does not have the renderer's resolution.
+    pub fn pass<S, N, L>(
+        &self,
+        film: &mut Film,
+        samples: Range<u32>,
+        new_tile: N,
+        li: L,
+        tile_done: &(dyn Fn() + Sync),
+    ) -> (Vec<S>, PassStats)
+    where
+        S: Send,
+        N: Fn() -> S + Sync,
+        L: Fn(&mut S, &Ray, &mut Sampler) -> Rgb + Sync,
+    {
+        let s = &self.settings;
+        assert_eq!((film.width, film.height), (s.width, s.height), "film size");
+        let film_ref = &*film;
+        let results: Vec<TileResult<S>> = self.pool.install(|| {
+            self.tiles
+                .par_iter()
+                .map(|&(x0, y0)| {
+                    stats::take_thread_counts();
+                    let (w, h) = (TILE.min(s.width - x0), TILE.min(s.height - y0));
+                    let mut state = new_tile();
+                    let mut pixels = Vec::with_capacity((w * h) as usize);
+                    let mut nonfinite = 0;
+                    for y in y0..y0 + h {
+                        for x in x0..x0 + w {
+                            let pixel_index = y as u64 * s.width as u64 + x as u64;
+                            let mut px = film_ref.pixels[pixel_index as usize];
+                            for i in samples.clone() {
+                                let mut sampler = Sampler::new(s.seed, pixel_index, i as u64);
+                                let film_pos = Vec2::new(x as f32, y as f32) + sampler.next_2d();
+                                let ray = self.camera.ray(film_pos, sampler.next_2d());
+                                let l = li(&mut state, &ray, &mut sampler);
+                                if l.is_finite() {
+                                    px.add(l);
+                                } else {
+                                    nonfinite += 1;
+                                }
+                            }
+                            pixels.push(px);
+                        }
+                    }
+                    let rays = stats::take_thread_counts();
+                    tile_done();
+                    TileResult {
+                        x0,
+                        y0,
+                        w,
+                        pixels,
+                        state,
+                        stats: PassStats {
+                            rays,
+                            nonfinite_samples: nonfinite,
+                        },
+                    }
+                })
+                .collect()
+        });
+        let mut total = PassStats::default();
+        let mut states = Vec::with_capacity(results.len());
+        for t in results {
+            for (i, p) in t.pixels.into_iter().enumerate() {
+                let (x, y) = (t.x0 + i as u32 % t.w, t.y0 + i as u32 / t.w);
+                film.pixels[(y * s.width + x) as usize] = p;
+            }
+            total.rays += t.stats.rays;
+            total.nonfinite_samples += t.stats.nonfinite_samples;
+            states.push(t.state);
+        }
+        (states, total)
+    }
+}
+
+struct TileResult<S> {
+    x0: u32,
+    y0: u32,
+    w: u32,
+    pixels: Vec<PixelStats>,
+    state: S,
+    stats: PassStats,
+}
+
+/// Renders `scene` with the per-sample estimator `integrator`: all of `settings.spp` in one
+/// pass, or, with a time limit, in passes (1 sample per pixel first, then as many as the
+/// time left allows, at most doubling) until the time is up or `spp` is reached.
 ///
 /// The result is bit-identical for any thread count: every sample draws from its own
 /// [`Sampler`] stream, and each pixel's samples are accumulated in sample order.
@@ -71,86 +242,125 @@ pub fn render<I: Integrator + ?Sized>(
     scene: &Scene,
     integrator: &I,
     settings: &RenderSettings,
-    progress: &(dyn Fn(usize, usize) + Sync),
-) -> Render {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(settings.threads)
-        .build()
-        .expect("a thread pool can be created");
-    pool.install(|| render_in_pool(scene, integrator, settings, progress))
-}
-
-struct TileResult {
-    x0: u32,
-    y0: u32,
-    w: u32,
-    pixels: Vec<PixelStats>,
-    rays: RayCounts,
-    nonfinite: u64,
-}
-
-fn render_in_pool<I: Integrator + ?Sized>(
-    scene: &Scene,
-    integrator: &I,
-    s: &RenderSettings,
-    progress: &(dyn Fn(usize, usize) + Sync),
+    progress: &Progress<'_>,
 ) -> Render {
     let start = Instant::now();
-    let camera = Camera::new(&scene.camera, s.width, s.height);
-    let tiles: Vec<(u32, u32)> = (0..s.height.div_ceil(TILE))
-        .flat_map(|ty| (0..s.width.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE)))
-        .collect();
-    let done = AtomicUsize::new(0);
-    let total = tiles.len();
-    let results: Vec<TileResult> = tiles
-        .par_iter()
-        .map(|&(x0, y0)| {
-            stats::take_thread_counts();
-            let (w, h) = (TILE.min(s.width - x0), TILE.min(s.height - y0));
-            let mut pixels = vec![PixelStats::default(); (w * h) as usize];
-            let mut nonfinite = 0;
-            for y in y0..y0 + h {
-                for x in x0..x0 + w {
-                    let pixel_index = y as u64 * s.width as u64 + x as u64;
-                    let px = &mut pixels[((y - y0) * w + (x - x0)) as usize];
-                    for i in 0..s.spp {
-                        let mut sampler = Sampler::new(s.seed, pixel_index, i as u64);
-                        let film = Vec2::new(x as f32, y as f32) + sampler.next_2d();
-                        let ray = camera.ray(film, sampler.next_2d());
-                        let l = integrator.li(&ray, scene, &mut sampler);
-                        if l.is_finite() {
-                            px.add(l);
-                        } else {
-                            nonfinite += 1;
-                        }
+    let renderer = Renderer::new(scene, settings);
+    let mut film = Film::new(settings.width, settings.height);
+    let mut stats = RenderStats::default();
+    let tiles_done = AtomicUsize::new(0);
+    let mut done = 0u32;
+    while done < settings.spp {
+        let n = match settings.time_limit {
+            None => settings.spp,
+            Some(limit) => {
+                let elapsed = start.elapsed().as_secs_f64();
+                if done > 0 {
+                    let per_sample = elapsed / f64::from(done);
+                    let affordable = ((limit - elapsed) / per_sample).floor();
+                    if affordable < 1.0 {
+                        break;
                     }
+                    (affordable as u32).min(done)
+                } else {
+                    1
                 }
             }
-            let rays = stats::take_thread_counts();
-            progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-            TileResult {
-                x0,
-                y0,
-                w,
-                pixels,
-                rays,
-                nonfinite,
-            }
-        })
-        .collect();
-    let mut film = Film::new(s.width, s.height);
-    let mut stats = RenderStats {
-        samples: s.width as u64 * s.height as u64 * s.spp as u64,
-        ..Default::default()
-    };
-    for t in results {
-        for (i, p) in t.pixels.iter().enumerate() {
-            let (x, y) = (t.x0 + i as u32 % t.w, t.y0 + i as u32 / t.w);
-            film.pixels[(y * s.width + x) as usize] = *p;
         }
-        stats.rays += t.rays;
-        stats.nonfinite_samples += t.nonfinite;
+        .min(settings.spp - done);
+        let tile_count = renderer.tile_count();
+        let tile_done = || {
+            let t = tiles_done.fetch_add(1, Ordering::Relaxed) + 1;
+            progress(match settings.time_limit {
+                None => t as f64 / tile_count as f64,
+                Some(limit) => (start.elapsed().as_secs_f64() / limit).min(1.0),
+            });
+        };
+        let (_, pass) = renderer.pass(
+            &mut film,
+            done..done + n,
+            || (),
+            |_, ray, sampler| integrator.li(ray, scene, sampler),
+            &tile_done,
+        );
+        stats.rays += pass.rays;
+        stats.nonfinite_samples += pass.nonfinite_samples;
+        done += n;
     }
+    stats.spp = done;
+    stats.samples = u64::from(settings.width) * u64::from(settings.height) * u64::from(done);
     stats.seconds = start.elapsed().as_secs_f64();
     Render { film, stats }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::builtin;
+    use crate::integrator::{Aov, DebugIntegrator};
+
+    /// An image rendered in passes of 1, 2 and 5 samples equals the one rendered in one pass
+    /// of 8, bit for bit.
+    #[test]
+    fn passes_add_up_to_one_render() {
+        let scene = builtin::load("cornell").expect("built-in");
+        let settings = RenderSettings::new(20, 18, 8);
+        let integrator = DebugIntegrator { aov: Aov::Normals };
+        let whole = render(&scene, &integrator, &settings, &|_| {});
+        let renderer = Renderer::new(&scene, &settings);
+        let mut film = Film::new(20, 18);
+        for samples in [0..1, 1..3, 3..8] {
+            renderer.pass(
+                &mut film,
+                samples,
+                || (),
+                |_, ray, sampler| integrator.li(ray, &scene, sampler),
+                &|| {},
+            );
+        }
+        assert_eq!(film, whole.film);
+        assert_eq!(whole.stats.spp, 8);
+    }
+
+    /// A time limit stops a render early, after at least one sample per pixel.
+    #[test]
+    fn a_time_limit_stops_early() {
+        let scene = builtin::load("cornell").expect("built-in");
+        let settings = RenderSettings {
+            time_limit: Some(0.0),
+            ..RenderSettings::new(8, 8, 1000)
+        };
+        let r = render(
+            &scene,
+            &DebugIntegrator { aov: Aov::Albedo },
+            &settings,
+            &|_| {},
+        );
+        assert_eq!(r.stats.spp, 1);
+        assert!(r.film.pixels.iter().all(|p| p.count() == 1));
+    }
+
+    /// Tile states come back in tile order, one per tile.
+    #[test]
+    fn tile_states_come_back_in_order() {
+        let scene = builtin::load("cornell").expect("built-in");
+        let settings = RenderSettings::new(40, 20, 1);
+        let renderer = Renderer::new(&scene, &settings);
+        let mut film = Film::new(40, 20);
+        let (states, _) = renderer.pass(
+            &mut film,
+            0..1,
+            || None,
+            |first: &mut Option<Vec2>, ray, _| {
+                first.get_or_insert(Vec2::new(ray.d.x, ray.d.y));
+                Rgb::BLACK
+            },
+            &|| {},
+        );
+        assert_eq!(states.len(), renderer.tile_count());
+        assert_eq!(states.len(), 3 * 2);
+        // Row-major: the first tile is top left, looking up and left.
+        let first = states[0].expect("every tile renders");
+        assert!(first.x < 0.0 && first.y > 0.0, "{first}");
+    }
 }

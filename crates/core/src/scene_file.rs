@@ -565,7 +565,7 @@ fn render_defaults(def: &RenderDef) -> Check<RenderDefaults> {
         width: count(&def.width, "width", d.width, MAX_IMAGE_SIDE)?,
         height: count(&def.height, "height", d.height, MAX_IMAGE_SIDE)?,
         spp: count(&def.spp, "spp", d.spp, u32::MAX)?,
-        max_depth: def.max_depth.as_ref().map_or(d.max_depth, |v| *v.get_ref()),
+        max_depth: def.max_depth.as_ref().map(|v| *v.get_ref()),
     })
 }
 

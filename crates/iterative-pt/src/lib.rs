@@ -24,8 +24,10 @@
 
 pub mod path;
 pub mod policy;
+mod stage;
 
 pub use path::{PathTracer, Sampling};
 pub use recursive_pt;
 pub use recursive_pt::mc_estimator;
 pub use recursive_pt::pt_core;
+pub use stage::{SAMPLING, STAGE, sampling};

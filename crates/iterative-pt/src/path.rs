@@ -8,7 +8,9 @@ use recursive_pt::mc_estimator::shading::Seen;
 use recursive_pt::mc_estimator::{Heuristic, ShadingPoint};
 use recursive_pt::pt_core::glam::Vec3;
 use recursive_pt::pt_core::light::LightSelect;
+use recursive_pt::pt_core::light_sampler::LightSampler;
 use recursive_pt::pt_core::material::BsdfSample;
+use recursive_pt::pt_core::params::depth_name;
 use recursive_pt::pt_core::{Integrator, Ray, Rgb, Sampler, Scene};
 
 /// Which estimators the loop combines at each vertex.
@@ -45,14 +47,14 @@ impl Sampling {
 /// with MIS weights `w_e` (emission found by the direction sample) and `w_l` (light sample)
 /// chosen by [`Sampling`]. Generic over when to stop (`T`), how to choose directions (`D`) and
 /// what to record (`R`); the defaults reproduce stage 3.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct PathTracer<T = NoTermination, D = BsdfDirections, R = NoRecorder> {
     /// Longest path kept, in bounces.
     pub max_depth: u32,
     /// Estimators combined at each vertex.
     pub sampling: Sampling,
-    /// Light selection for light sampling.
-    pub select: LightSelect,
+    /// How light sampling chooses a light.
+    pub lights: LightSampler,
     /// When to stop early.
     pub termination: T,
     /// How to continue.
@@ -62,12 +64,12 @@ pub struct PathTracer<T = NoTermination, D = BsdfDirections, R = NoRecorder> {
 }
 
 impl PathTracer {
-    /// The stage 4 default: MIS with lights chosen by power, no early termination.
-    pub fn new(max_depth: u32, sampling: Sampling) -> Self {
+    /// The stage 4 default for `scene`: lights chosen by power, no early termination.
+    pub fn new(scene: &Scene, max_depth: u32, sampling: Sampling) -> Self {
         PathTracer {
             max_depth,
             sampling,
-            select: LightSelect::Power,
+            lights: LightSampler::new(scene, LightSelect::Power),
             termination: NoTermination,
             directions: BsdfDirections,
             recorder: NoRecorder,
@@ -111,7 +113,7 @@ impl<T: Termination, D: DirectionSampler, R: Recorder> PathTracer<T, D, R> {
             (Sampling::BsdfOnly, _) | (_, None) => 1.0,
             (Sampling::NeeOnly, Some(_)) => 0.0,
             (Sampling::Mis, Some(v)) => {
-                emission_mis_weight(scene, v.p, seen, wi, v.pdf, self.select, Heuristic::Power)
+                emission_mis_weight(scene, &self.lights, v.p, seen, wi, v.pdf, Heuristic::Power)
             }
         }
         // EXERCISE_END
@@ -126,14 +128,14 @@ impl<T: Termination, D: DirectionSampler, R: Recorder> PathTracer<T, D, R> {
             Sampling::BsdfOnly => Rgb::BLACK,
             // A zero competing density makes the power heuristic weight 1: plain NEE.
             Sampling::NeeOnly => {
-                light_sample_mis(scene, sp, self.select, heuristic, |_| 0.0, sampler)
+                light_sample_mis(scene, &self.lights, sp, heuristic, |_| 0.0, sampler)
             }
             Sampling::Mis => {
                 let directions = &self.directions;
                 light_sample_mis(
                     scene,
+                    &self.lights,
                     sp,
-                    self.select,
                     heuristic,
                     |wi| directions.pdf(sp, wi),
                     sampler,
@@ -143,19 +145,11 @@ impl<T: Termination, D: DirectionSampler, R: Recorder> PathTracer<T, D, R> {
     }
 }
 
-impl<T: Termination, D: DirectionSampler, R: Recorder> Integrator for PathTracer<T, D, R> {
-    fn name(&self) -> String {
-        format!(
-            "path-{}-d{}{}{}",
-            self.sampling.name(),
-            self.max_depth,
-            self.termination.name(),
-            self.directions.name()
-        )
-    }
-
+impl<T: Termination, D: DirectionSampler, R: Recorder> PathTracer<T, D, R> {
     // ANCHOR: path_loop
-    fn li(&self, camera_ray: &Ray, scene: &Scene, sampler: &mut Sampler) -> Rgb {
+    /// One path from `camera_ray`: its radiance estimate, and what the recorder recorded
+    /// along it.
+    pub fn trace(&self, camera_ray: &Ray, scene: &Scene, sampler: &mut Sampler) -> (Rgb, R::Path) {
         let mut l = Rgb::BLACK;
         let mut beta = Rgb::WHITE;
         let mut eta_scale = 1.0;
@@ -217,8 +211,23 @@ impl<T: Termination, D: DirectionSampler, R: Recorder> Integrator for PathTracer
             }
             ray = hit.spawn_ray(s.wi);
         }
-        self.recorder.finish(path);
-        l
+        (l, path)
     }
     // ANCHOR_END: path_loop
+}
+
+impl<T: Termination, D: DirectionSampler, R: Recorder> Integrator for PathTracer<T, D, R> {
+    fn name(&self) -> String {
+        format!(
+            "path-{}-d{}{}{}",
+            self.sampling.name(),
+            depth_name(self.max_depth),
+            self.termination.name(),
+            self.directions.name()
+        )
+    }
+
+    fn li(&self, ray: &Ray, scene: &Scene, sampler: &mut Sampler) -> Rgb {
+        self.trace(ray, scene, sampler).0
+    }
 }

@@ -72,7 +72,9 @@ impl DirectionSampler for BsdfDirections {
 }
 
 // ANCHOR: recorder
-/// What to record along a path (path guiding learns from it).
+/// What to record along a path (path guiding learns from it). The loop returns the path's
+/// state when the path ends ([`PathTracer::trace`](crate::PathTracer::trace)), so a
+/// technique can collect it without shared mutable state.
 pub trait Recorder: Sync {
     /// Per-path state, created empty for every camera sample.
     type Path: Default;
@@ -83,9 +85,6 @@ pub trait Recorder: Sync {
     /// `l` was added to the sample's radiance estimate (it arrived through every vertex
     /// recorded so far).
     fn radiance(&self, path: &mut Self::Path, l: Rgb);
-
-    /// The path has ended.
-    fn finish(&self, path: Self::Path);
 }
 // ANCHOR_END: recorder
 
@@ -101,7 +100,4 @@ impl Recorder for NoRecorder {
 
     #[inline]
     fn radiance(&self, _: &mut (), _: Rgb) {}
-
-    #[inline]
-    fn finish(&self, _: ()) {}
 }

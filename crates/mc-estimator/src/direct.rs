@@ -2,6 +2,7 @@
 
 use crate::shading::ShadingPoint;
 use crate::strategy::Strategy;
+use pt_core::light_sampler::LightSampler;
 use pt_core::{Integrator, Ray, Rgb, Sampler, Scene};
 
 /// Direct lighting with a chosen estimator:
@@ -11,12 +12,14 @@ use pt_core::{Integrator, Ray, Rgb, Sampler, Scene};
 /// ```
 ///
 /// at the first surface `x` the camera ray hits (the environment if it hits nothing).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct DirectLighting {
     /// The estimator of reflected direct light.
     pub strategy: Strategy,
     /// Estimator samples per camera sample, `N`.
     pub samples: u32,
+    /// How light-sampling strategies choose a light.
+    pub lights: LightSampler,
 }
 
 impl Integrator for DirectLighting {
@@ -33,7 +36,7 @@ impl Integrator for DirectLighting {
         let sp = ShadingPoint::new(scene, hit, wo);
         let mut lr = Rgb::BLACK;
         for _ in 0..self.samples {
-            lr += self.strategy.estimate(scene, &sp, sampler);
+            lr += self.strategy.estimate(scene, &self.lights, &sp, sampler);
         }
         le + lr / self.samples.max(1) as f32
     }

@@ -15,10 +15,12 @@
 pub mod direct;
 pub mod estimators;
 pub mod shading;
+pub mod stage;
 pub mod strategy;
 
 pub use direct::DirectLighting;
 pub use pt_core;
 pub use pt_core::Estimate;
 pub use shading::ShadingPoint;
+pub use stage::STAGE;
 pub use strategy::{Heuristic, Strategy};

@@ -2,7 +2,8 @@
 
 use crate::estimators;
 use crate::shading::ShadingPoint;
-use pt_core::light::{LightSampling, LightSelect};
+use pt_core::light::LightSampling;
+use pt_core::light_sampler::LightSampler;
 use pt_core::sampling::{balance_heuristic, power_heuristic};
 use pt_core::{Rgb, Sampler, Scene};
 
@@ -35,14 +36,14 @@ pub enum Strategy {
     Cosine,
     /// Directions from the BSDF.
     Bsdf,
-    /// A light chosen by `select`, a point on it by area.
-    LightArea(LightSelect),
-    /// A light chosen by `select`; spheres sampled by the cone they subtend.
-    LightSolidAngle(LightSelect),
+    /// A light chosen by the light sampler, a point on it by area.
+    LightArea,
+    /// A light chosen by the light sampler; spheres sampled by the cone they subtend.
+    LightSolidAngle,
     /// The environment alone, by its importance map.
     Env,
     /// Light sampling (solid angle) and BSDF sampling combined by MIS.
-    Mis(LightSelect, Heuristic),
+    Mis(Heuristic),
 }
 
 impl Strategy {
@@ -57,17 +58,16 @@ impl Strategy {
         "mis",
     ];
 
-    /// The strategy called `name`, with light selection `select` and MIS heuristic
-    /// `heuristic` where they apply.
-    pub fn from_name(name: &str, select: LightSelect, heuristic: Heuristic) -> Option<Self> {
+    /// The strategy called `name`, with MIS heuristic `heuristic` where it applies.
+    pub fn from_name(name: &str, heuristic: Heuristic) -> Option<Self> {
         Some(match name {
             "uniform" => Strategy::Uniform,
             "cosine" => Strategy::Cosine,
             "bsdf" => Strategy::Bsdf,
-            "light-area" => Strategy::LightArea(select),
-            "light-solid-angle" => Strategy::LightSolidAngle(select),
+            "light-area" => Strategy::LightArea,
+            "light-solid-angle" => Strategy::LightSolidAngle,
             "env" => Strategy::Env,
-            "mis" => Strategy::Mis(select, heuristic),
+            "mis" => Strategy::Mis(heuristic),
             _ => return None,
         })
     }
@@ -78,30 +78,35 @@ impl Strategy {
             Strategy::Uniform => "uniform",
             Strategy::Cosine => "cosine",
             Strategy::Bsdf => "bsdf",
-            Strategy::LightArea(_) => "light-area",
-            Strategy::LightSolidAngle(_) => "light-solid-angle",
+            Strategy::LightArea => "light-area",
+            Strategy::LightSolidAngle => "light-solid-angle",
             Strategy::Env => "env",
-            Strategy::Mis(..) => "mis",
+            Strategy::Mis(_) => "mis",
         }
     }
 
-    /// One sample of reflected direct light at `sp`.
+    /// One sample of reflected direct light at `sp`; light-sampling strategies choose their
+    /// light with `lights`.
     #[inline]
-    pub fn estimate(&self, scene: &Scene, sp: &ShadingPoint, sampler: &mut Sampler) -> Rgb {
+    pub fn estimate(
+        &self,
+        scene: &Scene,
+        lights: &LightSampler,
+        sp: &ShadingPoint,
+        sampler: &mut Sampler,
+    ) -> Rgb {
         match *self {
             Strategy::Uniform => estimators::uniform_hemisphere(scene, sp, sampler),
             Strategy::Cosine => estimators::cosine_hemisphere(scene, sp, sampler),
             Strategy::Bsdf => estimators::bsdf_sampling(scene, sp, sampler),
-            Strategy::LightArea(select) => {
-                estimators::light_sampling(scene, sp, select, LightSampling::Area, sampler)
+            Strategy::LightArea => {
+                estimators::light_sampling(scene, lights, sp, LightSampling::Area, sampler)
             }
-            Strategy::LightSolidAngle(select) => {
-                estimators::light_sampling(scene, sp, select, LightSampling::SolidAngle, sampler)
+            Strategy::LightSolidAngle => {
+                estimators::light_sampling(scene, lights, sp, LightSampling::SolidAngle, sampler)
             }
             Strategy::Env => estimators::environment(scene, sp, sampler),
-            Strategy::Mis(select, heuristic) => {
-                estimators::mis(scene, sp, select, heuristic, sampler)
-            }
+            Strategy::Mis(heuristic) => estimators::mis(scene, lights, sp, heuristic, sampler),
         }
     }
 }

@@ -8,17 +8,29 @@ use mc_estimator::{Estimate, Heuristic, ShadingPoint, Strategy};
 use pt_core::builtin::{self, PLANE_LIGHT_ALBEDO, plane_light_irradiance};
 use pt_core::glam::Vec3;
 use pt_core::light::LightSelect;
+use pt_core::light_sampler::LightSampler;
 use pt_core::{Ray, Sampler, Scene};
 use std::f64::consts::PI;
 
-/// Every strategy that applies to a scene without an environment.
-fn strategies() -> Vec<Strategy> {
-    let mut v = vec![Strategy::Uniform, Strategy::Cosine, Strategy::Bsdf];
+/// A strategy with the light selection its light samples use.
+type Choice = (Strategy, LightSelect);
+
+/// By power, as `pt render` chooses lights by default.
+const POWER: LightSelect = LightSelect::Power;
+
+/// Every strategy that applies to a scene without an environment, with both light
+/// selections where it samples lights.
+fn strategies() -> Vec<Choice> {
+    let mut v = vec![
+        (Strategy::Uniform, POWER),
+        (Strategy::Cosine, POWER),
+        (Strategy::Bsdf, POWER),
+    ];
     for select in [LightSelect::Uniform, LightSelect::Power] {
-        v.push(Strategy::LightArea(select));
-        v.push(Strategy::LightSolidAngle(select));
+        v.push((Strategy::LightArea, select));
+        v.push((Strategy::LightSolidAngle, select));
         for h in [Heuristic::Balance, Heuristic::Power] {
-            v.push(Strategy::Mis(select, h));
+            v.push((Strategy::Mis(h), select));
         }
     }
     v
@@ -34,10 +46,19 @@ fn shading_point(scene: &Scene, from: Vec3, to: Vec3) -> ShadingPoint {
 }
 
 /// `n` one-sample estimates of the mean over channels, from seed `seed`.
-fn estimate(strategy: Strategy, scene: &Scene, sp: &ShadingPoint, n: u64, seed: u64) -> Estimate {
+fn estimate(
+    (strategy, select): Choice,
+    scene: &Scene,
+    sp: &ShadingPoint,
+    n: u64,
+    seed: u64,
+) -> Estimate {
+    let lights = LightSampler::new(scene, select);
     let mut sampler = Sampler::new(seed, 0, 0);
     Estimate::from_samples(n, || {
-        strategy.estimate(scene, sp, &mut sampler).average() as f64
+        strategy
+            .estimate(scene, &lights, sp, &mut sampler)
+            .average() as f64
     })
 }
 
@@ -66,7 +87,7 @@ fn plane_light_every_strategy_is_unbiased() {
 fn furnace_every_strategy_gives_the_albedo() {
     let scene = builtin::furnace();
     let mut all = strategies();
-    all.push(Strategy::Env);
+    all.push((Strategy::Env, POWER));
     for from in [Vec3::new(0.0, 0.0, 3.0), Vec3::new(2.0, 2.0, 0.5)] {
         let sp = shading_point(&scene, from, Vec3::ZERO);
         for s in &all {
@@ -95,9 +116,9 @@ fn plane_light_variance_ordering() {
     let sp = shading_point(&scene, Vec3::new(0.3, 0.5, 0.2), Vec3::new(0.3, 0.0, 0.2));
     let var = |s| estimate(s, &scene, &sp, 100_000, 3).variance();
     let (light, cosine, uniform) = (
-        var(Strategy::LightArea(LightSelect::Power)),
-        var(Strategy::Cosine),
-        var(Strategy::Uniform),
+        var((Strategy::LightArea, POWER)),
+        var((Strategy::Cosine, POWER)),
+        var((Strategy::Uniform, POWER)),
     );
     assert!(
         light < cosine && cosine < uniform,
@@ -119,15 +140,14 @@ fn glossy_plates_variance_ordering() {
     let cam = scene.camera.from;
     // The plate centres, as built by builtin::glossy_lights, sharpest (k = 0) first.
     let plate_centre = |k: usize| Vec3::new(0.0, -1.25 - 0.55 * k as f32, 1.0 + 1.1 * k as f32);
-    let select = LightSelect::Power;
     for k in 0..4 {
         let mut v = [0.0f64; 3];
         for x in [-3.0f32, -1.0, 1.0, 3.0] {
             let sp = shading_point(&scene, cam, plate_centre(k) + Vec3::X * x);
             for (i, s) in [
-                Strategy::Bsdf,
-                Strategy::LightSolidAngle(select),
-                Strategy::Mis(select, Heuristic::Power),
+                (Strategy::Bsdf, POWER),
+                (Strategy::LightSolidAngle, POWER),
+                (Strategy::Mis(Heuristic::Power), POWER),
             ]
             .into_iter()
             .enumerate()
@@ -163,7 +183,7 @@ fn rmse_falls_as_inverse_square_root() {
     let scene = builtin::plane_light();
     let sp = shading_point(&scene, Vec3::new(0.0, 0.5, 0.0), Vec3::ZERO);
     let expected = PLANE_LIGHT_ALBEDO as f64 * plane_light_irradiance() as f64 / PI;
-    for s in [Strategy::Cosine, Strategy::LightArea(LightSelect::Power)] {
+    for s in [(Strategy::Cosine, POWER), (Strategy::LightArea, POWER)] {
         let mut points = Vec::new();
         for (i, n) in [1u64, 4, 16, 64, 256, 1024].into_iter().enumerate() {
             let reps = 400;

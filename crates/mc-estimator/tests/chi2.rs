@@ -40,6 +40,7 @@ use common::{
 use pt_core::camera::CameraDesc;
 use pt_core::glam::{DVec2, Vec2, Vec3};
 use pt_core::light::{Environment, Light, LightSampling, LightSelect};
+use pt_core::light_sampler::LightSampler;
 use pt_core::material::{Bsdf, Material, Texture};
 use pt_core::microfacet::Ggx;
 use pt_core::sampling::{
@@ -401,20 +402,16 @@ fn selection_scene() -> Scene {
     b.build()
 }
 
-/// Bins of the remapped random number per light in the selection tests.
-const SELECT_BINS: usize = 16;
-
-/// `Scene::select_light(select)` against `light_select_pmf`: a discrete chi-square test over
-/// (light, bin of the remapped random number), whose expected counts are
-/// `N pmf(i) / SELECT_BINS` — the remapped number must be uniform and independent of the
-/// choice. Also checks that the reported probability is `light_select_pmf` and that the
-/// probabilities sum to 1.
+/// `LightSampler::sample` against `LightSampler::pmf`: a discrete chi-square test over the
+/// lights, whose expected counts are `N pmf(i)`. Also checks that the reported probability
+/// is the pmf and that the probabilities sum to 1.
 fn selection_case(name: &str, select: LightSelect) -> Chi2 {
     let scene = selection_scene();
+    let lights = LightSampler::new(&scene, select);
     let n_lights = scene.lights.len();
     assert_eq!(n_lights, 6, "the selection scene has six lights");
     let pmf: Vec<f64> = (0..n_lights)
-        .map(|i| scene.light_select_pmf(i, select) as f64)
+        .map(|i| lights.pmf(Vec3::ZERO, i) as f64)
         .collect();
     let total: f64 = pmf.iter().sum();
     assert!(
@@ -443,24 +440,22 @@ fn selection_case(name: &str, select: LightSelect) -> Chi2 {
             );
         }
     }
-    let mut observed = vec![0u64; n_lights * SELECT_BINS];
+    let mut observed = vec![0u64; n_lights];
     let n = samples();
     let mut sampler = Sampler::new(seed_of(name), 0, 0);
     for _ in 0..n {
-        let (i, p, u) = scene
-            .select_light(sampler.next_1d(), select)
+        let chosen = lights
+            .sample(Vec3::ZERO, sampler.next_1d())
             .expect("the scene has lights");
+        let (i, p) = (chosen.light, chosen.pmf);
         assert!(
             ((p as f64 - pmf[i]) / pmf[i]).abs() < 1e-6,
-            "{name}: light {i} reported probability {p}, light_select_pmf says {}",
+            "{name}: light {i} reported probability {p}, the pmf says {}",
             pmf[i]
         );
-        assert!((0.0..1.0).contains(&u), "{name}: remapped u = {u}");
-        observed[i * SELECT_BINS + ((u * SELECT_BINS as f32) as usize).min(SELECT_BINS - 1)] += 1;
+        observed[i] += 1;
     }
-    let expected: Vec<f64> = (0..n_lights * SELECT_BINS)
-        .map(|k| n as f64 * pmf[k / SELECT_BINS] / SELECT_BINS as f64)
-        .collect();
+    let expected: Vec<f64> = pmf.iter().map(|p| n as f64 * p).collect();
     let chi2 = pearson(&observed, &expected);
     println!(
         "{name:<44} chi2 = {:>10.1}  dof = {:>5}  p = {:.4}  pmf = {pmf:.4?}",
@@ -674,12 +669,12 @@ chi2_suite! {
         finish(r, Mass::One)
     }
 
-    /// `Scene::select_light(LightSelect::Power)` against `light_select_pmf`.
+    /// `LightSampler` by power against its pmf.
     fn select_light_power() {
         selection_case("select_light(Power)", LightSelect::Power)
     }
 
-    /// `Scene::select_light(LightSelect::Uniform)` against `light_select_pmf`.
+    /// `LightSampler` uniform against its pmf.
     fn select_light_uniform() {
         selection_case("select_light(Uniform)", LightSelect::Uniform)
     }

@@ -2,6 +2,7 @@
 
 use whitted::mc_estimator::{ShadingPoint, Strategy};
 use whitted::pt_core::light::LightSelect;
+use whitted::pt_core::light_sampler::LightSampler;
 use whitted::pt_core::{Integrator, Ray, Rgb, Sampler, Scene};
 
 // ANCHOR: emission_rule
@@ -32,22 +33,26 @@ pub enum EmissionRule {
 ///
 /// where the recursion for `Li` leaves out the emission of `x'` (it is in `Ld`) unless the
 /// [`EmissionRule`] says it must be counted.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct DirectIndirect {
     /// Longest path kept, in bounces.
     pub max_depth: u32,
     /// Stage 1 estimator for the direct part.
     pub direct: Strategy,
+    /// How the direct part chooses a light.
+    pub lights: LightSampler,
     /// When indirect rays count emission.
     pub emission: EmissionRule,
 }
 
 impl DirectIndirect {
-    /// The correct split with light sampling (solid angle, lights chosen by power).
-    pub fn new(max_depth: u32) -> Self {
+    /// The correct split for `scene` with light sampling (solid angle, lights chosen by
+    /// power).
+    pub fn new(scene: &Scene, max_depth: u32) -> Self {
         DirectIndirect {
             max_depth,
-            direct: Strategy::LightSolidAngle(LightSelect::Power),
+            direct: Strategy::LightSolidAngle,
+            lights: LightSampler::new(scene, LightSelect::Power),
             emission: EmissionRule::CameraAndSpecular,
         }
     }
@@ -83,7 +88,7 @@ impl DirectIndirect {
         let sp = ShadingPoint::new(scene, hit, wo);
         // Direct light: paths of depth + 1 bounces ending on a light.
         if !sp.bsdf.is_delta() {
-            l += self.direct.estimate(scene, &sp, sampler);
+            l += self.direct.estimate(scene, &self.lights, &sp, sampler);
         }
         // Indirect light: one BSDF sample, recursively.
         let u_lobe = sampler.next_1d();

@@ -15,9 +15,11 @@
 
 mod direct_indirect;
 mod kajiya;
+mod stage;
 
 pub use direct_indirect::{DirectIndirect, EmissionRule};
 pub use kajiya::Kajiya;
+pub use stage::{MAX_DEPTH, STAGE};
 pub use whitted;
 pub use whitted::mc_estimator;
 pub use whitted::pt_core;

@@ -28,8 +28,8 @@ fn same_seed_renders_differ_by_the_last_bounce() {
                     false,
                 ),
                 (
-                    Box::new(DirectIndirect::new(k)),
-                    Box::new(DirectIndirect::new(k - 1)),
+                    Box::new(DirectIndirect::new(&scene, k)),
+                    Box::new(DirectIndirect::new(&scene, k - 1)),
                     true,
                 ),
             ];

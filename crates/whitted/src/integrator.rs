@@ -3,7 +3,8 @@
 use mc_estimator::ShadingPoint;
 use mc_estimator::estimators::light_sampling;
 use mc_estimator::pt_core::glam::Vec3;
-use mc_estimator::pt_core::light::{LightSampling, LightSelect};
+use mc_estimator::pt_core::light::LightSampling;
+use mc_estimator::pt_core::light_sampler::LightSampler;
 use mc_estimator::pt_core::material::Material;
 use mc_estimator::pt_core::optics::{fresnel_dielectric, reflect, refract};
 use mc_estimator::pt_core::{Hit, Integrator, Ray, Rgb, Sampler, Scene};
@@ -28,31 +29,36 @@ pub enum GlassMode {
 ///                        { (1/M) sum_j fr Le G / p(p'_j)                  otherwise (light sampling)
 /// ```
 ///
-/// A ray at recursion depth `> max_depth` returns 0 (the camera ray has depth 0, so
-/// `max_depth = 1` allows one mirror bounce). `1 / eta^2` is the change of radiance across
-/// the boundary (`eta` = index ratio in the direction light travels).
-#[derive(Clone, Copy, Debug)]
+/// Depth counts bounces, as in every stage: the camera ray's hit has depth 0, and a hit at
+/// depth `max_depth` returns only its emission, without light samples or further rays. So
+/// `max_depth = 1` is direct lighting, and every further level allows one more mirror or
+/// glass bounce before the light sample (which is itself the path's last bounce). `1 / eta^2`
+/// is the change of radiance across the boundary (`eta` = index ratio in the direction light
+/// travels).
+#[derive(Clone, Debug)]
 pub struct Whitted {
-    /// The deepest recursion that still returns light.
+    /// Longest path kept, in bounces (the light sample included).
     pub max_depth: u32,
     /// Light samples `M` per diffuse or glossy hit (point lights are exact with one).
     pub light_samples: u32,
     /// Glass branching.
     pub glass: GlassMode,
+    /// How light sampling chooses a light.
+    pub lights: LightSampler,
 }
 
 impl Whitted {
     // ANCHOR: whitted_trace
     /// Radiance arriving along `ray`, traced at recursion depth `depth`.
     pub fn trace(&self, ray: &Ray, scene: &Scene, sampler: &mut Sampler, depth: u32) -> Rgb {
-        if depth > self.max_depth {
-            return Rgb::BLACK;
-        }
         let Some(hit) = scene.intersect(ray) else {
             return scene.env_le(ray.d);
         };
         let wo = -ray.d.normalize();
         let le = scene.le(&hit, wo);
+        if depth == self.max_depth {
+            return le;
+        }
         match *scene.material(&hit) {
             Material::Mirror { reflectance } => {
                 let wr = reflect(wo, hit.ns);
@@ -65,8 +71,8 @@ impl Whitted {
                 for _ in 0..self.light_samples {
                     lr += light_sampling(
                         scene,
+                        &self.lights,
                         &sp,
-                        LightSelect::Power,
                         LightSampling::SolidAngle,
                         sampler,
                     );

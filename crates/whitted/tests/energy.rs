@@ -3,6 +3,8 @@
 //! the paths the depth limit cuts off — which is computed here in closed form and tested.
 
 use whitted::pt_core::glam::Vec3;
+use whitted::pt_core::light::LightSelect;
+use whitted::pt_core::light_sampler::LightSampler;
 use whitted::pt_core::material::Material;
 use whitted::pt_core::optics::fresnel_dielectric;
 use whitted::pt_core::render::{RenderSettings, render};
@@ -15,11 +17,12 @@ fn sphere_in_furnace(material: Material) -> Scene {
     whitted::pt_core::builtin::furnace_with(material)
 }
 
-fn whitted(max_depth: u32, glass: GlassMode) -> Whitted {
+fn whitted(scene: &Scene, max_depth: u32, glass: GlassMode) -> Whitted {
     Whitted {
         max_depth,
         light_samples: 1,
         glass,
+        lights: LightSampler::new(scene, LightSelect::Power),
     }
 }
 
@@ -31,8 +34,10 @@ fn ray_at(b: f32) -> Ray {
 /// Radiance through the glass sphere with depth limit `d`, for a ray meeting the surface at
 /// `cos_theta`. Light escapes after the first reflection (weight F) or after entering,
 /// k internal reflections and leaving (weight (1-F)^2 F^k); the eta^2 radiance factors of
-/// entering and leaving cancel, and by symmetry every internal hit has the same F. A ray of
-/// depth > d returns 0, so internal reflections k <= d - 2 count:
+/// entering and leaving cancel, and by symmetry every internal hit has the same F. A hit at
+/// depth d (the camera ray's hit has depth 0) returns only its emission, none for glass, so
+/// the path that leaves after k internal reflections, whose last hit has depth k + 1, counts
+/// when k + 1 < d:
 /// `V_d = F + (1 - F)^2 (1 - F^(d-1)) / (1 - F) = 1 - (1 - F) F^(d-1)`, and `V_0 = 0`.
 fn glass_expected(cos_theta: f32, d: u32) -> f64 {
     if d == 0 {
@@ -43,7 +48,7 @@ fn glass_expected(cos_theta: f32, d: u32) -> f64 {
 }
 
 /// Point by point, the glass sphere returns exactly `V_d` (to 1e-4, f32 rounding), and the
-/// mirror sphere 1 for every depth >= 1 (0 at depth 0: the reflected ray is cut off).
+/// mirror sphere 1 for every depth >= 1 (0 at depth 0: its hit returns only emission).
 #[test]
 fn deficit_equals_the_energy_of_cut_off_paths() {
     let glass = sphere_in_furnace(Material::Dielectric { eta: ETA });
@@ -54,7 +59,7 @@ fn deficit_equals_the_energy_of_cut_off_paths() {
         let cos_theta = (1.0 - b * b).sqrt();
         for d in 0..=20 {
             let mut s = Sampler::new(0, 0, 0);
-            let v = whitted(d, GlassMode::Both)
+            let v = whitted(&glass, d, GlassMode::Both)
                 .li(&ray_at(b), &glass, &mut s)
                 .average() as f64;
             let expected = glass_expected(cos_theta, d);
@@ -62,7 +67,7 @@ fn deficit_equals_the_energy_of_cut_off_paths() {
                 (v - expected).abs() < 1e-4,
                 "glass b {b} depth {d}: {v} vs {expected}"
             );
-            let m = whitted(d, GlassMode::Both)
+            let m = whitted(&mirror, d, GlassMode::Both)
                 .li(&ray_at(b), &mirror, &mut s)
                 .average();
             let expected = if d == 0 { 0.0 } else { 1.0 };
@@ -76,13 +81,7 @@ fn deficit_equals_the_energy_of_cut_off_paths() {
 /// in a ring about 1e-3 radii wide at the silhouette, far thinner than a pixel.
 #[test]
 fn depth_16_renders_one_everywhere() {
-    let settings = RenderSettings {
-        width: 64,
-        height: 64,
-        spp: 4,
-        seed: 0,
-        threads: 0,
-    };
+    let settings = RenderSettings::new(64, 64, 4);
     for material in [
         Material::Dielectric { eta: ETA },
         Material::Mirror {
@@ -90,7 +89,12 @@ fn depth_16_renders_one_everywhere() {
         },
     ] {
         let scene = sphere_in_furnace(material);
-        let r = render(&scene, &whitted(16, GlassMode::Both), &settings, &|_, _| {});
+        let r = render(
+            &scene,
+            &whitted(&scene, 16, GlassMode::Both),
+            &settings,
+            &|_| {},
+        );
         for (i, p) in r.film.pixels.iter().enumerate() {
             for m in p.mean() {
                 assert!((m - 1.0).abs() < 0.01, "{material:?} pixel {i}: {m}");
@@ -109,11 +113,11 @@ fn stochastic_glass_is_unbiased() {
     for (i, b) in [0.2f32, 0.7, 0.95].into_iter().enumerate() {
         for d in [1, 2, 3] {
             let mut s = Sampler::new(1, i as u64, d as u64);
-            let exact = whitted(d, GlassMode::Both)
+            let exact = whitted(&glass, d, GlassMode::Both)
                 .li(&ray_at(b), &glass, &mut s)
                 .average() as f64;
             let e = Estimate::from_samples(20_000, || {
-                whitted(d, GlassMode::Stochastic)
+                whitted(&glass, d, GlassMode::Stochastic)
                     .li(&ray_at(b), &glass, &mut s)
                     .average() as f64
             });

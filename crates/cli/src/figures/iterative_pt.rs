@@ -8,15 +8,12 @@
 //! - `table.md`: the metrics of the difference; RMSE, seconds and efficiency per sampling.
 
 use super::measure::{Measurement, Reference, pixels_seeing, render_png, scene_at_width};
-use super::recursive_pt::{mean, mis, write_png};
+use super::recursive_pt::{direct_indirect, mean, mis, write_png};
 use crate::error::CliError;
-use crate::stages::{RecursiveArg, StageOptions};
-use iterative_pt::Sampling;
 use pt_core::image_io::write_atomically;
 use pt_core::material::Material;
 use pt_core::metrics;
 use pt_core::render::RenderSettings;
-use recursive_pt::EmissionRule;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -55,12 +52,8 @@ const QUICK: Budget = Budget {
     reference_spp: 32,
 };
 
-/// The loop's samplings, in table order: name in files and tables, and the sampling.
-const SAMPLINGS: [(&str, Sampling); 3] = [
-    ("mis", Sampling::Mis),
-    ("nee", Sampling::NeeOnly),
-    ("bsdf", Sampling::BsdfOnly),
-];
+/// The loop's samplings (`--sampling` values), in table order.
+const SAMPLINGS: [&str; 3] = ["mis", "nee", "bsdf"];
 
 /// Writes every figure and `table.md` into `dir`, at the quick budget if `quick`.
 pub fn run(dir: &Path, quick: bool) -> Result<(), CliError> {
@@ -89,17 +82,8 @@ pub fn run(dir: &Path, quick: bool) -> Result<(), CliError> {
 /// Stage 3's direct + indirect and stage 4's NEE-only loop on `cornell`, same spp and seed.
 fn recursive_against_iterative(dir: &Path, budget: &Budget) -> Result<String, CliError> {
     let (scene, settings) = scene_at_width("cornell", budget.width, budget.equal_spp, SEED)?;
-    let recursive = StageOptions {
-        recursive: RecursiveArg::DirectIndirect,
-        emission: EmissionRule::CameraAndSpecular,
-        max_depth: MAX_DEPTH,
-        ..StageOptions::default()
-    };
-    let iterative = StageOptions {
-        sampling: Sampling::NeeOnly,
-        max_depth: MAX_DEPTH,
-        ..StageOptions::default()
-    };
+    let recursive = direct_indirect(MAX_DEPTH, "camera-and-specular");
+    let iterative = format!("--sampling nee --max-depth {MAX_DEPTH}");
     let label = format!("cornell recursive {} spp", settings.spp);
     let png = dir.join("recursive.png");
     let a = render_png("recursive-pt", &recursive, &scene, &settings, &label, &png)?;
@@ -160,12 +144,8 @@ fn samplings(dir: &Path, budget: &Budget) -> Result<String, CliError> {
         ..settings
     };
     let mut rows = Vec::new();
-    for (sampling, s) in SAMPLINGS {
-        let options = StageOptions {
-            sampling: s,
-            max_depth: MAX_DEPTH,
-            ..StageOptions::default()
-        };
+    for sampling in SAMPLINGS {
+        let options = format!("--sampling {sampling} --max-depth {MAX_DEPTH}");
         let label = format!("{name} {sampling} {} spp", settings.spp);
         let png = dir.join(format!("{name}-{sampling}.png"));
         let render = render_png(STAGE, &options, &scene, &settings, &label, &png)?;

@@ -12,13 +12,10 @@
 use super::measure::{Measurement, Reference, render_png, scene_at_width};
 use crate::error::CliError;
 use crate::plot::{LogLogPlot, PowerLaw, Series};
-use crate::stages::StageOptions;
-use mc_estimator::{Heuristic, Strategy};
 use pt_core::Scene;
 use pt_core::camera::Camera;
 use pt_core::glam::Vec2;
 use pt_core::image_io::write_atomically;
-use pt_core::light::LightSelect;
 use pt_core::material::Material;
 use pt_core::render::{Render, RenderSettings};
 use std::fmt::Write as _;
@@ -63,19 +60,19 @@ struct Variant {
     label: &'static str,
     /// File name part.
     file: &'static str,
-    /// The estimator.
-    strategy: Strategy,
+    /// The estimator, as stage options.
+    options: &'static str,
 }
 
 /// The estimator of the references, and the default of `pt render`.
-const MIS: Strategy = Strategy::Mis(LightSelect::Power, Heuristic::Power);
+const MIS: &str = "--strategy mis";
 
 /// The estimators of the convergence plot on `env-sun`, in legend order.
 const ENV_SUN: &[Variant] = &[
-    variant("uniform", Strategy::Uniform),
-    variant("cosine", Strategy::Cosine),
-    variant("bsdf", Strategy::Bsdf),
-    variant("env", Strategy::Env),
+    variant("uniform", "--strategy uniform"),
+    variant("cosine", "--strategy cosine"),
+    variant("bsdf", "--strategy bsdf"),
+    variant("env", "--strategy env"),
     variant("mis", MIS),
 ];
 
@@ -84,31 +81,28 @@ const MANY_LIGHTS: &[Variant] = &[
     Variant {
         label: "light-area, uniform selection",
         file: "light-area-uniform",
-        strategy: Strategy::LightArea(LightSelect::Uniform),
+        options: "--strategy light-area --light-select uniform",
     },
     Variant {
         label: "light-area, power selection",
         file: "light-area-power",
-        strategy: Strategy::LightArea(LightSelect::Power),
+        options: "--strategy light-area --light-select power",
     },
 ];
 
 /// BSDF against light sampling against MIS on `glossy-lights`.
 const GLOSSY_LIGHTS: &[Variant] = &[
-    variant("bsdf", Strategy::Bsdf),
-    variant(
-        "light-solid-angle",
-        Strategy::LightSolidAngle(LightSelect::Power),
-    ),
+    variant("bsdf", "--strategy bsdf"),
+    variant("light-solid-angle", "--strategy light-solid-angle"),
     variant("mis", MIS),
 ];
 
 /// A variant labelled and filed by the strategy's command-line name.
-const fn variant(name: &'static str, strategy: Strategy) -> Variant {
+const fn variant(name: &'static str, options: &'static str) -> Variant {
     Variant {
         label: name,
         file: name,
-        strategy,
+        options,
     }
 }
 
@@ -160,15 +154,8 @@ fn reference(dir: &Path, budget: &Budget, name: &str) -> Result<Reference, CliEr
         scene_at_width(name, budget.width, budget.reference_spp, REFERENCE_SEED)?;
     let label = format!("{name} reference, mis {} spp", settings.spp);
     let png = dir.join(format!("{name}-reference.png"));
-    let render = render_png(STAGE, &options(MIS), &scene, &settings, &label, &png)?;
+    let render = render_png(STAGE, MIS, &scene, &settings, &label, &png)?;
     Ok(Reference::new(&render))
-}
-
-fn options(strategy: Strategy) -> StageOptions {
-    StageOptions {
-        strategy,
-        ..StageOptions::default()
-    }
 }
 
 /// Renders one variant of scene `name` at `spp` into `<name>-<file><suffix>.png` and
@@ -185,7 +172,7 @@ fn measure(
     let (scene, settings) = scene_at_width(name, budget.width, spp, SEED)?;
     let label = format!("{name} {} {spp} spp", v.label);
     let png = dir.join(format!("{name}-{}{suffix}.png", v.file));
-    let render = render_png(STAGE, &options(v.strategy), &scene, &settings, &label, &png)?;
+    let render = render_png(STAGE, v.options, &scene, &settings, &label, &png)?;
     Ok((Measurement::new(&render, spp, reference), render))
 }
 

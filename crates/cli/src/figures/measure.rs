@@ -1,8 +1,8 @@
 //! Renders measured against a reference: error, time and efficiency.
 
 use crate::error::CliError;
-use crate::report::progress_bar;
-use crate::stages::{self, StageOptions};
+use crate::report::{advance, progress_bar};
+use crate::stages;
 use pt_core::Scene;
 use pt_core::camera::Camera;
 use pt_core::glam::Vec2;
@@ -12,22 +12,19 @@ use pt_core::metrics;
 use pt_core::render::{Render, RenderSettings};
 use std::path::Path;
 
-/// Renders `scene` with `stage` and `options` (a progress bar labelled `label` on a
-/// terminal) and writes the image to `png` atomically.
+/// Renders `scene` with `stage` and `options` (`--name value` pairs; a progress bar
+/// labelled `label` on a terminal) and writes the image to `png` atomically.
 pub fn render_png(
     stage: &str,
-    options: &StageOptions,
+    options: &str,
     scene: &Scene,
     settings: &RenderSettings,
     label: &str,
     png: &Path,
 ) -> Result<Render, CliError> {
     let bar = progress_bar(label);
-    let progress = |done: usize, total: usize| {
-        bar.set_length(total as u64);
-        bar.set_position(done as u64);
-    };
-    let (render, _) = stages::render(stage, options, scene, settings, &progress)?;
+    let render =
+        stages::render_with(stage, options, scene, settings, &|f| advance(&bar, f))?.render;
     bar.finish_and_clear();
     RgbImage {
         width: settings.width,
@@ -127,11 +124,8 @@ pub fn scene_at_width(
     let d = scene.defaults;
     let height = (u64::from(d.height) * u64::from(width) / u64::from(d.width.max(1))).max(1);
     let settings = RenderSettings {
-        width,
-        height: u32::try_from(height).unwrap_or(u32::MAX),
-        spp,
         seed,
-        threads: 0,
+        ..RenderSettings::new(width, u32::try_from(height).unwrap_or(u32::MAX), spp)
     };
     Ok((scene, settings))
 }

@@ -1,25 +1,18 @@
 //! `pt figures STAGE`: re-creates one lecture's figures and tables into `OUT/STAGE/`.
 
-mod iterative_pt;
-mod mc_estimator;
-mod measure;
-mod recursive_pt;
-mod whitted;
+pub mod iterative_pt;
+pub mod mc_estimator;
+pub mod measure;
+pub mod recursive_pt;
+pub mod whitted;
 
 use crate::error::{CliError, usage};
+use crate::stages::STAGES;
 use clap::Args;
 use std::path::{Path, PathBuf};
 
 /// Writes one stage's figures into a directory, at a small budget if asked to.
-type MakeFigures = fn(&Path, bool) -> Result<(), CliError>;
-
-/// The stages that have figures, in lecture order, and what makes them.
-const FIGURES: &[(&str, MakeFigures)] = &[
-    ("mc-estimator", mc_estimator::run),
-    ("whitted", whitted::run),
-    ("recursive-pt", recursive_pt::run),
-    ("iterative-pt", iterative_pt::run),
-];
+pub type MakeFigures = fn(&Path, bool) -> Result<(), CliError>;
 
 /// Options of `pt figures`.
 #[derive(Args, Debug, Clone)]
@@ -42,8 +35,12 @@ pub fn run(args: &FiguresArgs) -> Result<(), CliError> {
 /// Writes the figures and tables of `stage`'s lecture into `out_dir/<stage>/`, at a small
 /// budget if `quick`. A stage without figures is a usage error that lists those with.
 pub fn run_figures(stage: &str, out_dir: &Path, quick: bool) -> Result<(), CliError> {
-    let Some((_, make)) = FIGURES.iter().find(|(name, _)| *name == stage) else {
-        let names: Vec<&str> = FIGURES.iter().map(|(name, _)| *name).collect();
+    let with_figures = || STAGES.iter().filter(|e| e.figures.is_some());
+    let Some(make) = with_figures()
+        .find(|e| e.stage.name == stage)
+        .and_then(|e| e.figures)
+    else {
+        let names: Vec<&str> = with_figures().map(|e| e.stage.name).collect();
         return Err(usage(format!(
             "stage '{stage}' has no figures; stages with figures: {}",
             names.join(", ")

@@ -15,11 +15,8 @@
 
 use super::measure::{Measurement, Reference, render_png, scene_at_width};
 use crate::error::CliError;
-use crate::stages::{RecursiveArg, StageOptions};
-use iterative_pt::Sampling;
 use pt_core::image_io::{RgbImage, write_atomically};
 use pt_core::render::{Render, RenderSettings};
-use recursive_pt::EmissionRule;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -110,30 +107,18 @@ pub(super) fn mean(data: &[f32]) -> f64 {
     data.iter().map(|&v| f64::from(v)).sum::<f64>() / data.len().max(1) as f64
 }
 
-fn direct_indirect(max_depth: u32, emission: EmissionRule) -> StageOptions {
-    StageOptions {
-        recursive: RecursiveArg::DirectIndirect,
-        emission,
-        max_depth,
-        ..StageOptions::default()
-    }
+/// Stage 3's direct + indirect with the emission rule `emission` (its option value).
+pub(super) fn direct_indirect(max_depth: u32, emission: &str) -> String {
+    format!("--integrator direct-indirect --emission {emission} --max-depth {max_depth}")
 }
 
-fn kajiya(max_depth: u32) -> StageOptions {
-    StageOptions {
-        recursive: RecursiveArg::Kajiya,
-        max_depth,
-        ..StageOptions::default()
-    }
+fn kajiya(max_depth: u32) -> String {
+    format!("--integrator kajiya --max-depth {max_depth}")
 }
 
 /// Stage 4's MIS path tracer, the references' estimator.
-pub(super) fn mis(max_depth: u32) -> StageOptions {
-    StageOptions {
-        sampling: Sampling::Mis,
-        max_depth,
-        ..StageOptions::default()
-    }
+pub(super) fn mis(max_depth: u32) -> String {
+    format!("--sampling mis --max-depth {max_depth}")
 }
 
 /// The bounce series on `cornell`: direct + indirect at every max depth of [`CUMULATIVE`]
@@ -150,7 +135,7 @@ fn bounces(dir: &Path, budget: &Budget) -> Result<String, CliError> {
     let (scene, settings) = scene_at_width("cornell", budget.width, budget.bounce_spp, SEED)?;
     let mut images: Vec<(u32, Vec<f32>)> = Vec::new();
     for depth in CUMULATIVE {
-        let options = direct_indirect(depth, EmissionRule::CameraAndSpecular);
+        let options = direct_indirect(depth, "camera-and-specular");
         let label = format!("cornell direct + indirect, max depth {depth}");
         let png = dir.join(format!("cumulative-{depth}.png"));
         let render = render_png(STAGE, &options, &scene, &settings, &label, &png)?;
@@ -229,7 +214,7 @@ fn comparison(dir: &Path, budget: &Budget) -> Result<String, CliError> {
         (
             "direct + indirect",
             "direct-indirect",
-            direct_indirect(MAX_DEPTH, EmissionRule::CameraAndSpecular),
+            direct_indirect(MAX_DEPTH, "camera-and-specular"),
         ),
     ] {
         for &spp in budget.spps {
@@ -281,7 +266,7 @@ fn comparison(dir: &Path, budget: &Budget) -> Result<String, CliError> {
 fn emission(dir: &Path, budget: &Budget) -> Result<String, CliError> {
     let name = "cornell-spheres";
     let (scene, settings) = scene_at_width(name, budget.width, budget.emission_spp, SEED)?;
-    let run = |what: &str, options: StageOptions, seed: u64| -> Result<Render, CliError> {
+    let run = |what: &str, options: String, seed: u64| -> Result<Render, CliError> {
         let settings = RenderSettings { seed, ..settings };
         let label = format!("{name} {what} {} spp", settings.spp);
         let png = dir.join(format!("{name}-{what}.png"));
@@ -289,12 +274,12 @@ fn emission(dir: &Path, budget: &Budget) -> Result<String, CliError> {
     };
     let camera_only = run(
         "camera-only",
-        direct_indirect(MAX_DEPTH, EmissionRule::CameraOnly),
+        direct_indirect(MAX_DEPTH, "camera-only"),
         SEED,
     )?;
     let specular = run(
         "camera-and-specular",
-        direct_indirect(MAX_DEPTH, EmissionRule::CameraAndSpecular),
+        direct_indirect(MAX_DEPTH, "camera-and-specular"),
         SEED,
     )?;
     // Another seed: an independent check.

@@ -1,6 +1,6 @@
 //! The figures and tables of `lectures/02-whitted.md`:
 //!
-//! - `<scene>-d<D>.png`: Whitted's depth sequence, `mirrors` and `glass` at depth 1, 2, 3
+//! - `<scene>-d<D>.png`: Whitted's depth sequence, `mirrors` and `glass` at depth 1, 2, 3, 4
 //!   and 10, and `whitted` at 10 (classic both-branch glass);
 //! - `glass-both-<N>spp.png`, `glass-stochastic-<N>spp.png`, `glass-stochastic-equal-time.png`,
 //!   `glass-reference.png`: both-branch against stochastic glass on `glass` at depth 10, at
@@ -10,7 +10,6 @@
 
 use super::measure::{Reference, pixels_seeing, render_png, scene_at_width};
 use crate::error::CliError;
-use crate::stages::StageOptions;
 use pt_core::image_io::write_atomically;
 use pt_core::material::Material;
 use pt_core::render::{Render, RenderSettings};
@@ -60,10 +59,12 @@ const SEQUENCE: &[(&str, u32)] = &[
     ("mirrors", 1),
     ("mirrors", 2),
     ("mirrors", 3),
+    ("mirrors", 4),
     ("mirrors", 10),
     ("glass", 1),
     ("glass", 2),
     ("glass", 3),
+    ("glass", 4),
     ("glass", 10),
     ("whitted", 10),
 ];
@@ -142,12 +143,12 @@ struct Shot {
 /// Renders `shot` into `dir` at the budget's width and light samples.
 fn image(dir: &Path, budget: &Budget, shot: Shot) -> Result<Row, CliError> {
     let (scene, settings) = scene_at_width(shot.scene, budget.width, shot.spp, shot.seed)?;
-    let options = StageOptions {
-        max_depth: shot.max_depth,
-        light_samples: budget.light_samples,
-        glass: shot.glass,
-        ..StageOptions::default()
-    };
+    let options = format!(
+        "--max-depth {} --light-samples {} --glass {}",
+        shot.max_depth,
+        budget.light_samples,
+        glass_name(shot.glass)
+    );
     let label = format!(
         "{} depth {} {} {} spp",
         shot.scene,

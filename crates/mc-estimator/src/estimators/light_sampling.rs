@@ -1,7 +1,8 @@
 //! Sampling the lights: pick one light, then a point on it.
 
 use crate::shading::ShadingPoint;
-use pt_core::light::{LightSample, LightSampling, LightSelect};
+use pt_core::light::{LightSample, LightSampling};
+use pt_core::light_sampler::LightSampler;
 use pt_core::{Rgb, Sampler, Scene};
 
 /// The contribution `fr Li |cos| ` of a light sample if it is unoccluded (before dividing by
@@ -22,9 +23,9 @@ pub(crate) fn unoccluded_contribution(scene: &Scene, sp: &ShadingPoint, ls: &Lig
 }
 
 // ANCHOR: light_estimator
-/// Light sampling: choose light `k` with probability `P(k)` (uniform or by power), then a
-/// point `p'` on it by area (`how = Area`), or a direction in the cone a sphere subtends
-/// (`how = SolidAngle`). In the area form
+/// Light sampling: choose light `k` with probability `P(k)` (`lights` chooses uniformly or by
+/// power), then a point `p'` on it by area (`how = Area`), or a direction in the cone a
+/// sphere subtends (`how = SolidAngle`). In the area form
 ///
 /// ```text
 /// Lr ≈ fr(wo, wi) Le(p') G(p, p') / (P(k) p_A(p')),   G = V cos(theta) cos(theta') / |p - p'|^2
@@ -35,17 +36,17 @@ pub(crate) fn unoccluded_contribution(scene: &Scene, sp: &ShadingPoint, ls: &Lig
 /// Point lights are exact: `Le G / p_A` becomes `I / |p - p'|^2`.
 pub fn light_sampling(
     scene: &Scene,
+    lights: &LightSampler,
     sp: &ShadingPoint,
-    select: LightSelect,
     how: LightSampling,
     sampler: &mut Sampler,
 ) -> Rgb {
-    let Some((k, pmf, _)) = scene.select_light(sampler.next_1d(), select) else {
+    let Some(light) = lights.sample(sp.hit.p, sampler.next_1d()) else {
         return Rgb::BLACK;
     };
-    let Some(ls) = scene.sample_light(k, sp.hit.p, sampler.next_2d(), how) else {
+    let Some(ls) = scene.sample_light(light.light, sp.hit.p, sampler.next_2d(), how) else {
         return Rgb::BLACK;
     };
-    unoccluded_contribution(scene, sp, &ls) / (pmf * ls.pdf)
+    unoccluded_contribution(scene, sp, &ls) / (light.pmf * ls.pdf)
 }
 // ANCHOR_END: light_estimator

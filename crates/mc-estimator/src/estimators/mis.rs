@@ -4,7 +4,8 @@ use super::light_sampling::unoccluded_contribution;
 use crate::shading::{Seen, ShadingPoint, trace_emission};
 use crate::strategy::Heuristic;
 use pt_core::glam::Vec3;
-use pt_core::light::{LightSampling, LightSelect};
+use pt_core::light::LightSampling;
+use pt_core::light_sampler::LightSampler;
 use pt_core::{Rgb, Sampler, Scene};
 
 /// Light sampling in solid angle, the way MIS uses it.
@@ -24,13 +25,13 @@ const HOW: LightSampling = LightSampling::SolidAngle;
 /// Delta lights and delta BSDF lobes can only be found by one strategy: their weight is 1.
 pub fn mis(
     scene: &Scene,
+    lights: &LightSampler,
     sp: &ShadingPoint,
-    select: LightSelect,
     heuristic: Heuristic,
     sampler: &mut Sampler,
 ) -> Rgb {
     let bsdf_pdf = |wi: Vec3| sp.bsdf.pdf(sp.wo, wi);
-    let lr = light_sample_mis(scene, sp, select, heuristic, bsdf_pdf, sampler);
+    let lr = light_sample_mis(scene, lights, sp, heuristic, bsdf_pdf, sampler);
     let u_lobe = sampler.next_1d();
     let Some(s) = sp.bsdf.sample(sp.wo, u_lobe, sampler.next_2d()) else {
         return lr;
@@ -43,7 +44,7 @@ pub fn mis(
     let w = if s.delta {
         1.0
     } else {
-        emission_mis_weight(scene, sp.hit.p, &seen, s.wi, s.pdf, select, heuristic)
+        emission_mis_weight(scene, lights, sp.hit.p, &seen, s.wi, s.pdf, heuristic)
     };
     lr + s.weight * le * w
 }
@@ -57,8 +58,8 @@ pub fn mis(
 /// Black at delta BSDFs, which light sampling cannot help.
 pub fn light_sample_mis(
     scene: &Scene,
+    lights: &LightSampler,
     sp: &ShadingPoint,
-    select: LightSelect,
     heuristic: Heuristic,
     other_pdf: impl Fn(Vec3) -> f32,
     sampler: &mut Sampler,
@@ -68,17 +69,17 @@ pub fn light_sample_mis(
     if sp.bsdf.is_delta() {
         return Rgb::BLACK;
     }
-    let Some((k, pmf, _)) = scene.select_light(u_select, select) else {
+    let Some(light) = lights.sample(sp.hit.p, u_select) else {
         return Rgb::BLACK;
     };
-    let Some(ls) = scene.sample_light(k, sp.hit.p, u_light, HOW) else {
+    let Some(ls) = scene.sample_light(light.light, sp.hit.p, u_light, HOW) else {
         return Rgb::BLACK;
     };
     let f = unoccluded_contribution(scene, sp, &ls);
     if f.is_black() {
         return Rgb::BLACK;
     }
-    let p_light = pmf * ls.pdf;
+    let p_light = light.pmf * ls.pdf;
     let w = if ls.delta {
         1.0
     } else {
@@ -91,23 +92,24 @@ pub fn light_sample_mis(
 // ANCHOR: mis_emission_weight
 /// The BSDF half of MIS: the weight `w_b = h(p_b, p_l)` of emission `seen` along `wi` from
 /// the point `p`, where `p_b` is the density the direction was sampled with and `p_l` the
-/// density with which light sampling would have chosen the same direction.
+/// density with which light sampling (choosing lights with `lights`) would have chosen the
+/// same direction.
 pub fn emission_mis_weight(
     scene: &Scene,
+    lights: &LightSampler,
     p: Vec3,
     seen: &Seen,
     wi: Vec3,
     p_direction: f32,
-    select: LightSelect,
     heuristic: Heuristic,
 ) -> f32 {
     let p_light = match seen {
-        Seen::Surface { hit, .. } => hit.light_index().map_or(0.0, |k| {
-            scene.light_select_pmf(k, select) * scene.light_pdf(k, p, hit, HOW)
-        }),
-        Seen::Environment { .. } => scene.environment.map_or(0.0, |k| {
-            scene.light_select_pmf(k, select) * scene.env_pdf(wi)
-        }),
+        Seen::Surface { hit, .. } => hit
+            .light_index()
+            .map_or(0.0, |k| lights.pmf(p, k) * scene.light_pdf(k, p, hit, HOW)),
+        Seen::Environment { .. } => scene
+            .environment
+            .map_or(0.0, |k| lights.pmf(p, k) * scene.env_pdf(wi)),
     };
     heuristic.weight(p_direction, p_light)
 }

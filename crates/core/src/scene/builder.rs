@@ -1,0 +1,181 @@
+//! Building a scene: shapes, materials and lights collected, then the BVH and the light table.
+
+use super::{NONE, Primitive, RenderDefaults, Scene, SceneFeatures};
+use crate::aabb::Aabb;
+use crate::bvh::Bvh;
+use crate::camera::CameraDesc;
+use crate::color::Rgb;
+use crate::light::{Environment, Light};
+use crate::material::Material;
+use crate::mesh::TriangleMesh;
+use crate::shape::Shape;
+use glam::Vec3;
+
+/// An area light's emission, attached to a shape.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Emission {
+    /// Emitted radiance.
+    pub le: Rgb,
+    /// Emit from the back side too.
+    pub two_sided: bool,
+}
+
+/// Index of a material added to a [`SceneBuilder`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct MaterialId(pub u32);
+
+/// Collects shapes, materials and lights, then builds the BVH and the light tables.
+#[derive(Clone, Debug)]
+pub struct SceneBuilder {
+    name: String,
+    prims: Vec<Primitive>,
+    emissions: Vec<Option<Emission>>,
+    vertex_normals: Vec<[Vec3; 3]>,
+    materials: Vec<Material>,
+    point_lights: Vec<Light>,
+    environment: Option<Environment>,
+    camera: CameraDesc,
+    defaults: RenderDefaults,
+}
+
+impl SceneBuilder {
+    /// An empty scene seen by `camera`.
+    pub fn new(name: impl Into<String>, camera: CameraDesc) -> Self {
+        SceneBuilder {
+            name: name.into(),
+            prims: Vec::new(),
+            emissions: Vec::new(),
+            vertex_normals: Vec::new(),
+            materials: Vec::new(),
+            point_lights: Vec::new(),
+            environment: None,
+            camera,
+            defaults: RenderDefaults::default(),
+        }
+    }
+
+    /// Sets the suggested render settings.
+    pub fn defaults(&mut self, defaults: RenderDefaults) -> &mut Self {
+        self.defaults = defaults;
+        self
+    }
+
+    /// Adds a material.
+    pub fn material(&mut self, m: Material) -> MaterialId {
+        self.materials.push(m);
+        MaterialId(self.materials.len() as u32 - 1)
+    }
+
+    /// Adds one shape, emitting if `emission` is given.
+    pub fn shape(
+        &mut self,
+        shape: Shape,
+        material: MaterialId,
+        emission: Option<Emission>,
+    ) -> &mut Self {
+        self.push(shape, material, emission, None)
+    }
+
+    /// Adds every triangle of a mesh.
+    pub fn mesh(
+        &mut self,
+        mesh: &TriangleMesh,
+        material: MaterialId,
+        emission: Option<Emission>,
+    ) -> &mut Self {
+        for (tri, normals) in mesh.triangles() {
+            self.push(tri, material, emission, normals);
+        }
+        self
+    }
+
+    /// Adds a point light.
+    pub fn point_light(&mut self, position: Vec3, intensity: Rgb) -> &mut Self {
+        self.point_lights.push(Light::Point {
+            position,
+            intensity,
+        });
+        self
+    }
+
+    /// Sets the environment (replacing any earlier one).
+    pub fn environment(&mut self, env: Environment) -> &mut Self {
+        self.environment = Some(env);
+        self
+    }
+
+    fn push(
+        &mut self,
+        shape: Shape,
+        material: MaterialId,
+        emission: Option<Emission>,
+        normals: Option<[Vec3; 3]>,
+    ) -> &mut Self {
+        let normals = match normals {
+            Some(n) => {
+                self.vertex_normals.push(n);
+                self.vertex_normals.len() as u32 - 1
+            }
+            None => NONE,
+        };
+        self.prims.push(Primitive {
+            shape,
+            material: material.0,
+            light: NONE,
+            normals,
+        });
+        self.emissions.push(emission.filter(|e| !e.le.is_black()));
+        self
+    }
+
+    /// Builds the BVH, orders primitives for it, and creates the light tables.
+    pub fn build(self) -> Scene {
+        let boxes: Vec<Aabb> = self.prims.iter().map(|p| p.shape.bounds()).collect();
+        let bvh = Bvh::build(&boxes);
+        let bounds = boxes.iter().fold(Aabb::EMPTY, |a, b| a.union(*b));
+        let mut prims: Vec<Primitive> = bvh
+            .order()
+            .iter()
+            .map(|&i| self.prims[i as usize])
+            .collect();
+        let mut lights = Vec::new();
+        for (k, &i) in bvh.order().iter().enumerate() {
+            if let Some(e) = self.emissions[i as usize] {
+                prims[k].light = lights.len() as u32;
+                lights.push(Light::Area {
+                    prim: k as u32,
+                    le: e.le,
+                    two_sided: e.two_sided,
+                });
+            }
+        }
+        let area_lights = lights.len();
+        let point_lights = self.point_lights.len();
+        lights.extend(self.point_lights);
+        let environment = self.environment.map(|e| {
+            lights.push(Light::Environment(e));
+            lights.len() - 1
+        });
+        let features = SceneFeatures {
+            area_lights,
+            point_lights,
+            environment: environment.is_some(),
+            delta_bsdfs: self.materials.iter().any(|m| m.is_delta()),
+            transmission: self.materials.iter().any(|m| m.has_transmission()),
+            light_count: lights.len(),
+        };
+        Scene {
+            name: self.name,
+            prims,
+            vertex_normals: self.vertex_normals,
+            materials: self.materials,
+            lights,
+            environment,
+            camera: self.camera,
+            defaults: self.defaults,
+            features,
+            bvh,
+            bounds,
+        }
+    }
+}

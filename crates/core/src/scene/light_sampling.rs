@@ -1,0 +1,127 @@
+//! Sampling a given light from a point, and the density of that sampling: what light sampling
+//! and MIS ask of a scene once a [`LightSampler`](crate::light_sampler::LightSampler) has
+//! chosen the light.
+
+use super::{Hit, Scene};
+use crate::light::{Light, LightPoint, LightSample, LightSampling};
+use crate::sampling;
+use crate::shape::{self, Shape};
+use glam::{Vec2, Vec3};
+
+impl Scene {
+    /// Samples light `i` as seen from `p`: a direction, the radiance arriving along it, and
+    /// its density in solid angle (selection not included).
+    pub fn sample_light(
+        &self,
+        i: usize,
+        p: Vec3,
+        u: Vec2,
+        how: LightSampling,
+    ) -> Option<LightSample> {
+        match &self.lights[i] {
+            Light::Point {
+                position,
+                intensity,
+            } => {
+                let d = *position - p;
+                let dist_sq = d.length_squared();
+                if dist_sq == 0.0 {
+                    return None;
+                }
+                Some(LightSample {
+                    wi: d / dist_sq.sqrt(),
+                    li: *intensity / dist_sq,
+                    pdf: 1.0,
+                    point: Some(LightPoint {
+                        p: *position,
+                        n: Vec3::ZERO,
+                        error: 0.0,
+                    }),
+                    delta: true,
+                })
+            }
+            Light::Environment(env) => {
+                let (wi, pdf) = env.sample(u)?;
+                Some(LightSample {
+                    wi,
+                    li: env.le(wi),
+                    pdf,
+                    point: None,
+                    delta: false,
+                })
+            }
+            Light::Area {
+                prim,
+                le,
+                two_sided,
+            } => {
+                let shape = &self.prims[*prim as usize].shape;
+                let (point, pdf_solid_angle) = match (how, shape) {
+                    (LightSampling::SolidAngle, Shape::Sphere { center, radius }) => {
+                        match shape::sample_sphere_cone(*center, *radius, p, u) {
+                            Some(s) => (s.value, Some(s.pdf)),
+                            None => (shape.sample_area(u).value, None),
+                        }
+                    }
+                    _ => (shape.sample_area(u).value, None),
+                };
+                let d = point.p - p;
+                let dist_sq = d.length_squared();
+                if dist_sq == 0.0 {
+                    return None;
+                }
+                let wi = d / dist_sq.sqrt();
+                if !two_sided && point.n.dot(-wi) <= 0.0 {
+                    return None;
+                }
+                let pdf = pdf_solid_angle.unwrap_or_else(|| {
+                    sampling::area_to_solid_angle(1.0 / shape.area(), dist_sq, point.n, wi)
+                });
+                if !(pdf > 0.0 && pdf.is_finite()) {
+                    return None;
+                }
+                Some(LightSample {
+                    wi,
+                    li: *le,
+                    pdf,
+                    point: Some(LightPoint {
+                        p: point.p,
+                        n: point.n,
+                        error: point.error,
+                    }),
+                    delta: false,
+                })
+            }
+        }
+    }
+
+    /// Density in solid angle with which [`Scene::sample_light`] would sample the direction
+    /// from `p` to `hit` on light `i` (for MIS after a BSDF sample hit it).
+    pub fn light_pdf(&self, i: usize, p: Vec3, hit: &Hit, how: LightSampling) -> f32 {
+        match &self.lights[i] {
+            Light::Point { .. } => 0.0,
+            Light::Environment(_) => 0.0,
+            Light::Area { prim, .. } => {
+                let shape = &self.prims[*prim as usize].shape;
+                if let (LightSampling::SolidAngle, Shape::Sphere { center, radius }) = (how, shape)
+                    && let Some(pdf) = shape::sphere_cone_pdf(*center, *radius, p)
+                {
+                    return pdf;
+                }
+                let d = hit.p - p;
+                let dist_sq = d.length_squared();
+                sampling::area_to_solid_angle(
+                    1.0 / shape.area(),
+                    dist_sq,
+                    hit.ng,
+                    d / dist_sq.sqrt(),
+                )
+            }
+        }
+    }
+
+    /// Density in solid angle with which the environment would be sampled in direction `w`.
+    pub fn env_pdf(&self, w: Vec3) -> f32 {
+        self.environment().map_or(0.0, |e| e.pdf(w))
+    }
+}

@@ -1,0 +1,290 @@
+//! A scene ready to render: primitives in BVH order, materials, lights, camera.
+
+mod builder;
+mod light_sampling;
+
+pub use builder::{Emission, MaterialId, SceneBuilder};
+
+use crate::aabb::Aabb;
+use crate::bvh::Bvh;
+use crate::camera::CameraDesc;
+use crate::color::Rgb;
+use crate::light::{Environment, Light, LightPoint};
+use crate::material::{Bsdf, Material};
+use crate::ray::{Ray, offset_origin};
+use crate::shape::{self, Shape};
+use crate::stats;
+use glam::{Vec2, Vec3};
+
+/// Marks "no light" / "no attributes" in the `u32` index fields of [`Primitive`].
+pub const NONE: u32 = u32::MAX;
+
+/// A shape with its material, its light (if it emits) and its per-vertex attributes.
+#[derive(Clone, Copy, Debug)]
+pub struct Primitive {
+    /// The geometry, in world space.
+    pub shape: Shape,
+    /// Index into [`Scene::materials`].
+    pub material: u32,
+    /// Index into [`Scene::lights`], or [`NONE`].
+    pub light: u32,
+    /// Index into the scene's vertex normals, or [`NONE`].
+    pub normals: u32,
+}
+
+/// A ray-surface intersection with everything shading needs.
+#[derive(Clone, Copy, Debug)]
+pub struct Hit {
+    /// Ray parameter of the hit.
+    pub t: f32,
+    /// Position.
+    pub p: Vec3,
+    /// Unit geometric normal on the shape's front side.
+    pub ng: Vec3,
+    /// Unit shading normal, in the same hemisphere as `ng`.
+    pub ns: Vec3,
+    /// Surface coordinates.
+    pub uv: Vec2,
+    /// Bound on the absolute floating-point error of `p`.
+    pub error: f32,
+    /// Index of the primitive hit.
+    pub prim: u32,
+    /// Index of its material.
+    pub material: u32,
+    /// Index of its light, or [`NONE`].
+    pub light: u32,
+}
+
+impl Hit {
+    /// A ray leaving the surface in direction `w`, from an origin offset so that it cannot
+    /// hit this surface again.
+    pub fn spawn_ray(&self, w: Vec3) -> Ray {
+        Ray::new(offset_origin(self.p, self.ng, self.error, w), w)
+    }
+
+    /// A shadow ray from this surface to the light point `target`: it reports occlusion by
+    /// anything strictly between the two surfaces.
+    pub fn spawn_ray_to(&self, target: &LightPoint) -> Ray {
+        let d0 = target.p - self.p;
+        let o = offset_origin(self.p, self.ng, self.error, d0);
+        let end = if target.n == Vec3::ZERO {
+            target.p
+        } else {
+            offset_origin(target.p, target.n, target.error, -d0)
+        };
+        Ray {
+            o,
+            d: end - o,
+            t_max: 1.0 - 1e-4,
+        }
+    }
+
+    /// The light this hit emits, if any.
+    pub fn light_index(&self) -> Option<usize> {
+        (self.light != NONE).then_some(self.light as usize)
+    }
+}
+
+/// What a scene contains, so integrators can skip work it does not need.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SceneFeatures {
+    /// Number of emitting primitives.
+    pub area_lights: usize,
+    /// Number of point lights.
+    pub point_lights: usize,
+    /// Whether an environment emits.
+    pub environment: bool,
+    /// Whether any material is a delta BSDF (mirror or glass).
+    pub delta_bsdfs: bool,
+    /// Whether any material transmits light.
+    pub transmission: bool,
+    /// Total number of lights (area + point + environment).
+    pub light_count: usize,
+}
+
+impl SceneFeatures {
+    /// True if anything emits light.
+    pub fn has_emitters(&self) -> bool {
+        self.light_count > 0
+    }
+}
+
+/// Defaults a scene suggests for rendering it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RenderDefaults {
+    /// Image width in pixels.
+    pub width: u32,
+    /// Image height in pixels.
+    pub height: u32,
+    /// Samples per pixel.
+    pub spp: u32,
+    /// Maximum path depth (bounces), if the scene asks for one; otherwise each stage's
+    /// default applies.
+    pub max_depth: Option<u32>,
+}
+
+impl Default for RenderDefaults {
+    /// 256 x 256 at 64 spp, no depth of its own.
+    fn default() -> Self {
+        RenderDefaults {
+            width: 256,
+            height: 256,
+            spp: 64,
+            max_depth: None,
+        }
+    }
+}
+
+impl RenderDefaults {
+    /// The stage parameters the scene suggests values for (name, value), for
+    /// [`Params::parse`](crate::params::Params::parse).
+    pub fn suggestions(&self) -> Vec<(&'static str, String)> {
+        self.max_depth
+            .map(|d| ("max-depth", d.to_string()))
+            .into_iter()
+            .collect()
+    }
+}
+
+/// A scene ready to render.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    /// Name (built-in name or file stem).
+    pub name: String,
+    /// Primitives, in BVH leaf order.
+    pub prims: Vec<Primitive>,
+    /// Vertex normals of mesh triangles, referenced by [`Primitive::normals`].
+    pub vertex_normals: Vec<[Vec3; 3]>,
+    /// Materials, referenced by [`Primitive::material`].
+    pub materials: Vec<Material>,
+    /// All lights; area lights reference their primitive.
+    pub lights: Vec<Light>,
+    /// Index of the environment in `lights`, if any.
+    pub environment: Option<usize>,
+    /// Camera.
+    pub camera: CameraDesc,
+    /// Suggested render settings.
+    pub defaults: RenderDefaults,
+    /// Summary of contents.
+    pub features: SceneFeatures,
+    bvh: Bvh,
+    bounds: Aabb,
+}
+
+impl Scene {
+    /// The closest intersection of `ray` with `0 < t < ray.t_max`.
+    #[inline]
+    pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        stats::count_closest();
+        let mut r = *ray;
+        let mut best = None;
+        self.bvh.traverse(&mut r, false, |k, r| {
+            if let Some(h) = self.prims[k].shape.intersect(r) {
+                r.t_max = h.t;
+                best = Some((k, h));
+                true
+            } else {
+                false
+            }
+        });
+        let (k, h) = best?;
+        Some(self.make_hit(ray, k, &h))
+    }
+
+    /// True if anything blocks `ray` before `ray.t_max` (an any-hit query).
+    #[inline]
+    pub fn occluded(&self, ray: &Ray) -> bool {
+        stats::count_shadow();
+        let mut r = *ray;
+        self.bvh.traverse(&mut r, true, |k, r| {
+            self.prims[k].shape.intersect(r).is_some()
+        })
+    }
+
+    /// The intersection of `ray` with primitive `k` only (brute-force reference for tests).
+    pub fn intersect_prim(&self, ray: &Ray, k: usize) -> Option<Hit> {
+        let h = self.prims[k].shape.intersect(ray)?;
+        Some(self.make_hit(ray, k, &h))
+    }
+
+    fn make_hit(&self, ray: &Ray, k: usize, h: &shape::ShapeHit) -> Hit {
+        let prim = &self.prims[k];
+        let sp = prim.shape.surface_point(ray, h);
+        let (mut ng, mut ns) = (sp.n, sp.n);
+        if prim.normals != NONE {
+            let [n0, n1, n2] = self.vertex_normals[prim.normals as usize];
+            let n = (n0 * (1.0 - h.uv.x - h.uv.y) + n1 * h.uv.x + n2 * h.uv.y).normalize_or_zero();
+            if n != Vec3::ZERO {
+                // The mesh's normals define its front side.
+                if n.dot(ng) < 0.0 {
+                    ng = -ng;
+                }
+                ns = n;
+            }
+        }
+        if !ns.is_finite() || ns == Vec3::ZERO {
+            ns = ng;
+        }
+        Hit {
+            t: h.t,
+            p: sp.p,
+            ng,
+            ns,
+            uv: sp.uv,
+            error: sp.error,
+            prim: k as u32,
+            material: prim.material,
+            light: prim.light,
+        }
+    }
+
+    /// The BSDF at a hit.
+    pub fn bsdf(&self, hit: &Hit) -> Bsdf {
+        self.materials[hit.material as usize].bsdf(hit.ns, hit.uv)
+    }
+
+    /// The material at a hit.
+    pub fn material(&self, hit: &Hit) -> &Material {
+        &self.materials[hit.material as usize]
+    }
+
+    /// Radiance `Le` emitted from the hit point towards `wo` (unit, pointing away from the
+    /// surface).
+    pub fn le(&self, hit: &Hit, wo: Vec3) -> Rgb {
+        match hit.light_index().map(|i| &self.lights[i]) {
+            Some(Light::Area { le, two_sided, .. }) if *two_sided || hit.ng.dot(wo) > 0.0 => *le,
+            _ => Rgb::BLACK,
+        }
+    }
+
+    /// Radiance of the environment seen looking in direction `w` (black without one).
+    pub fn env_le(&self, w: Vec3) -> Rgb {
+        match self.environment() {
+            Some(env) => env.le(w),
+            None => Rgb::BLACK,
+        }
+    }
+
+    /// The environment, if any.
+    pub fn environment(&self) -> Option<&Environment> {
+        self.environment.map(|i| match &self.lights[i] {
+            Light::Environment(e) => e,
+            _ => unreachable!("environment index points at an environment"),
+        })
+    }
+
+    /// Bounding box of all primitives.
+    pub fn bounds(&self) -> Aabb {
+        self.bounds
+    }
+
+    /// Radius of the bounding sphere of the primitives (at least 1e-6).
+    pub fn radius(&self) -> f32 {
+        (0.5 * self.bounds.extent().length()).max(1e-6)
+    }
+
+    /// Number of BVH nodes (for statistics).
+    pub fn bvh_nodes(&self) -> usize {
+        self.bvh.node_count()
+    }
+}
