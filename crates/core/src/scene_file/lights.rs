@@ -1,0 +1,146 @@
+//! Lights: the `[[lights]]` tables, at most one of them an environment.
+
+use super::error::{Check, fail};
+use super::values::{
+    Kind, PresentKey, Triple, direction, only_own_keys, positive, present, radiance, required,
+    vector,
+};
+use crate::color::Rgb;
+use crate::light::Environment;
+use crate::scene::SceneBuilder;
+use crate::sky::{Sky, SkyParams};
+use serde::Deserialize;
+use toml::Spanned;
+
+/// A light's `type`.
+#[derive(Clone, Copy, Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum LightKind {
+    Point,
+    Constant,
+    Sky,
+}
+
+impl Kind for LightKind {
+    fn describe(self) -> &'static str {
+        match self {
+            LightKind::Point => "a point light",
+            LightKind::Constant => "a constant environment",
+            LightKind::Sky => "a sky",
+        }
+    }
+
+    fn keys(self) -> &'static [&'static str] {
+        match self {
+            LightKind::Point => &["position", "intensity"],
+            LightKind::Constant => &["radiance"],
+            LightKind::Sky => &[
+                "sun_direction",
+                "sun_radius_deg",
+                "sun_radiance",
+                "zenith",
+                "horizon",
+                "ground",
+            ],
+        }
+    }
+}
+
+/// One `[[lights]]` table: the keys of every light type.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct LightDef {
+    #[serde(rename = "type")]
+    kind: Spanned<LightKind>,
+    position: Option<Spanned<Triple>>,
+    intensity: Option<Spanned<Triple>>,
+    radiance: Option<Spanned<Triple>>,
+    sun_direction: Option<Spanned<Triple>>,
+    sun_radius_deg: Option<Spanned<f32>>,
+    sun_radiance: Option<Spanned<Triple>>,
+    zenith: Option<Spanned<Triple>>,
+    horizon: Option<Spanned<Triple>>,
+    ground: Option<Spanned<Triple>>,
+}
+
+impl LightDef {
+    /// The type-specific keys present.
+    fn present_keys(&self) -> [PresentKey; 9] {
+        [
+            present("position", &self.position),
+            present("intensity", &self.intensity),
+            present("radiance", &self.radiance),
+            present("sun_direction", &self.sun_direction),
+            present("sun_radius_deg", &self.sun_radius_deg),
+            present("sun_radiance", &self.sun_radiance),
+            present("zenith", &self.zenith),
+            present("horizon", &self.horizon),
+            present("ground", &self.ground),
+        ]
+    }
+}
+
+/// Checks the lights and adds them to the builder.
+pub(super) fn add_lights(b: &mut SceneBuilder, defs: &[LightDef]) -> Check<()> {
+    let mut has_environment = false;
+    for def in defs {
+        let kind = &def.kind;
+        only_own_keys(*kind.get_ref(), &def.present_keys())?;
+        match kind.get_ref() {
+            LightKind::Point => {
+                let position = required(&def.position, "position", kind)?;
+                let intensity = required(&def.intensity, "intensity", kind)?;
+                b.point_light(
+                    vector(position, "position")?,
+                    radiance(intensity, "intensity")?,
+                );
+            }
+            LightKind::Constant | LightKind::Sky if has_environment => {
+                return fail(
+                    kind,
+                    "a second environment: a scene has at most one `constant` or `sky` light",
+                );
+            }
+            LightKind::Constant => {
+                let le = radiance(required(&def.radiance, "radiance", kind)?, "radiance")?;
+                b.environment(Environment::Constant { le });
+                has_environment = true;
+            }
+            LightKind::Sky => {
+                b.environment(Environment::Sky(Box::new(Sky::new(sky_params(def)?))));
+                has_environment = true;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The sky's parameters, defaults filled in.
+fn sky_params(def: &LightDef) -> Check<SkyParams> {
+    let d = SkyParams::default();
+    let color = |v: &Option<Spanned<Triple>>, key: &str, default: Rgb| match v {
+        Some(v) => radiance(v, key),
+        None => Ok(default),
+    };
+    let sun_radius_deg = match &def.sun_radius_deg {
+        Some(v) => {
+            let r = positive(v, "sun_radius_deg")?;
+            if r > 90.0 {
+                return fail(v, format!("`sun_radius_deg` must be at most 90, got {r}"));
+            }
+            r
+        }
+        None => d.sun_radius_deg,
+    };
+    Ok(SkyParams {
+        sun_direction: match &def.sun_direction {
+            Some(v) => direction(v, "sun_direction")?,
+            None => d.sun_direction,
+        },
+        sun_radius_deg,
+        sun_radiance: color(&def.sun_radiance, "sun_radiance", d.sun_radiance)?,
+        zenith: color(&def.zenith, "zenith", d.zenith)?,
+        horizon: color(&def.horizon, "horizon", d.horizon)?,
+        ground: color(&def.ground, "ground", d.ground)?,
+    })
+}
