@@ -5,7 +5,7 @@
 //! Each test draws `N = 10^6` samples from one routine (one seeded stream,
 //! `Sampler::new(seed, 0, 0)`, the seed a hash of the test's name), histograms them over a
 //! chart of the routine's domain and compares the counts with the routine's own density
-//! integrated over each cell (see `common`). The suite holds `m = 27` chi-square tests
+//! integrated over each cell (see `pt_testkit::chi2`). The suite holds `m = 27` chi-square tests
 //! ([`M`], checked against the suite by `documented_m_matches_the_suite`); with the
 //! family-wise level `alpha = 0.01` and Šidák's correction each test rejects when
 //! `p < alpha_i = 1 - (1 - alpha)^(1/m) ≈ 3.72e-4`. All tests are deterministic: a
@@ -30,15 +30,8 @@
 //! `PT_CHI2_SAMPLES=10000000` reruns the suite with ten times the samples (about ten times
 //! the time; it passes too), and `PT_CHI2_SEED=<any text>` on other streams.
 
-mod common;
-
-use common::{
-    Chart, Chi2, DiskChart, Drawn, Planar, PlanarChart, PlaneWindowChart, Radial, Report, Rule,
-    Setup, SphereChart, SphereSurfaceChart, chi2_2d, chi2_sf, gamma_q, integrate, ln_gamma,
-    pearson,
-};
 use pt_core::camera::CameraDesc;
-use pt_core::glam::{DVec2, Vec2, Vec3};
+use pt_core::glam::{Vec2, Vec3};
 use pt_core::light::{Environment, Light, LightSampling, LightSelect};
 use pt_core::material::{Bsdf, Material, Texture};
 use pt_core::microfacet::Ggx;
@@ -52,6 +45,11 @@ use pt_core::scene::{Emission, SceneBuilder};
 use pt_core::shape::{self, Shape};
 use pt_core::sky::{Sky, SkyParams};
 use pt_core::{Ray, Rgb, Sampler, Scene};
+use pt_testkit::chi2::{
+    Chart, Chi2, DiskChart, Drawn, Planar, PlanarChart, PlaneWindowChart, Radial, Report, Rule,
+    Setup, SphereChart, SphereSurfaceChart, chi2_2d, integrate, pearson,
+};
+use pt_testkit::sidak_alpha;
 use std::f64::consts::PI;
 
 /// Family-wise significance level of the suite.
@@ -81,7 +79,7 @@ const INTEGRAL_TOL: f64 = 1e-3;
 
 /// The per-test significance level after Šidák's correction.
 fn alpha_i() -> f64 {
-    1.0 - (1.0 - ALPHA).powf(1.0 / M as f64)
+    sidak_alpha(ALPHA, M)
 }
 
 /// A seed per test (FNV-1a of its name, and of `PT_CHI2_SEED` if set, to run the suite on
@@ -700,7 +698,7 @@ fn uniform_cone_case(name: &str, c: f32) -> Chi2 {
 }
 
 // ---------------------------------------------------------------------------------------
-// Tests of the machinery and of the suite.
+// Tests of the suite (the machinery's own tests are in `pt_testkit::chi2`).
 // ---------------------------------------------------------------------------------------
 
 /// The Šidák family size in the documentation is the number of chi-square tests defined.
@@ -712,137 +710,6 @@ fn documented_m_matches_the_suite() {
     );
     let alpha = alpha_i();
     assert!((alpha - 3.72e-4).abs() < 1e-6, "alpha_i = {alpha}");
-}
-
-/// `ln Gamma` at the integers is the log factorial, and `Gamma(1/2) = sqrt(pi)`.
-#[test]
-fn ln_gamma_matches_factorials() {
-    let mut log_fact = 0.0f64;
-    for n in 1..300u32 {
-        // ln Gamma(n) = ln (n-1)!
-        let lg = ln_gamma(n as f64);
-        assert!(
-            (lg - log_fact).abs() <= 1e-12 * log_fact.max(1.0),
-            "ln_gamma({n}) = {lg}, ln({}!) = {log_fact}",
-            n - 1
-        );
-        log_fact += (n as f64).ln();
-    }
-    assert!((ln_gamma(0.5) - 0.5 * PI.ln()).abs() < 1e-13);
-}
-
-/// The chi-square tail against closed forms: `e^(-x/2)` for 2 degrees of freedom, the
-/// Poisson sum `Q(k, x) = sum_{i<k} e^-x x^i / i!` for `2k` degrees of freedom (up to 2000,
-/// both branches of `gamma_q`), and tabulated quantiles for odd degrees of freedom.
-#[test]
-fn chi2_tail_matches_closed_forms() {
-    for x in [0.01, 0.5, 1.0, 2.0, 5.0, 10.0, 50.0, 200.0] {
-        let q = chi2_sf(x, 2);
-        let exact = (-x / 2.0f64).exp();
-        assert!(
-            (q - exact).abs() <= 1e-13 * exact.max(1e-300),
-            "{x}: {q} vs {exact}"
-        );
-    }
-    for k in [1u32, 2, 3, 7, 20, 100, 500, 1000] {
-        let kf = k as f64;
-        for x in [
-            0.3 * kf,
-            kf - 2.0 * kf.sqrt(),
-            kf,
-            kf + 1.5,
-            kf + 3.0 * kf.sqrt(),
-            2.0 * kf,
-        ] {
-            if x <= 0.0 {
-                continue;
-            }
-            // sum_{i<k} exp(-x + i ln x - ln i!), terms in log space.
-            let mut log_fact = 0.0;
-            let mut exact = 0.0;
-            for i in 0..k {
-                if i > 0 {
-                    log_fact += (i as f64).ln();
-                }
-                exact += (-x + i as f64 * x.ln() - log_fact).exp();
-            }
-            let q = gamma_q(kf, x);
-            assert!(
-                (q - exact).abs() <= 1e-10 * exact + 1e-300,
-                "Q({k}, {x}) = {q}, Poisson sum {exact}"
-            );
-        }
-    }
-    // Upper quantiles: chi2(1) at 3.8415 is 5%, chi2(10) at 23.209 is 1%, chi2(3) at 16.266
-    // is 0.1%.
-    assert!((chi2_sf(3.841_458_820_694_124, 1) - 0.05).abs() < 1e-12);
-    assert!((chi2_sf(23.209_251_158_954_356, 10) - 0.01).abs() < 1e-12);
-    assert!((chi2_sf(16.266_236_196_238_13, 3) - 0.001).abs() < 1e-12);
-}
-
-/// Pearson's test pools sparse cells, and merges a pool that stays sparse.
-#[test]
-fn pearson_pools_sparse_cells() {
-    // Two regular cells and three sparse ones (pooled: expected 6, observed 6).
-    let c = pearson(&[100, 90, 2, 3, 1], &[95.0, 95.0, 1.0, 2.0, 3.0]);
-    assert_eq!(c.pooled_cells, 3);
-    assert_eq!(c.dof, 2);
-    let stat = 25.0 / 95.0 + 25.0 / 95.0;
-    assert!((c.statistic - stat).abs() < 1e-12, "{}", c.statistic);
-    // A pool below 5 expected is merged into the smallest regular cell.
-    let c = pearson(&[50, 40, 10], &[49.0, 50.0, 1.0]);
-    assert_eq!(c.dof, 1);
-    // (50 + 10 - 49 - 1)^2 / 50 + (40 - 50)^2 / 50
-    assert!((c.statistic - 4.0).abs() < 1e-12, "{}", c.statistic);
-    // Samples in cells expected to be empty count against the smallest regular cell.
-    let c = pearson(&[500, 500, 100], &[550.0, 550.0, 0.0]);
-    assert_eq!(c.dof, 1);
-    assert!(
-        (c.statistic - 2.0 * 2500.0 / 550.0).abs() < 1e-12,
-        "{}",
-        c.statistic
-    );
-}
-
-/// The cubature integrates smooth densities, densities with a kink, and densities whose jump
-/// lies on cell edges (the charts' contract) to better than `1e-5` relative; the charts
-/// invert each other.
-#[test]
-fn cubature_integrates_what_the_charts_promise() {
-    let sphere = SphereChart::around(Vec3::new(0.3, 0.4, 0.5), Radial::Cos { lo: -1.0 });
-    // max(0, cos) about an axis off the chart's (a kink across cells): pi.
-    let cos = integrate(&sphere, (32, 64), |w| w.z.max(0.0));
-    assert!((cos - PI).abs() < 1e-5 * PI, "{cos}");
-    // A cone about the chart's axis with its rim at the knot: 2 pi (1 - c).
-    let (axis, c) = (Vec3::new(0.3, 0.4, 0.5).normalize(), 0.8f32);
-    let cone = SphereChart::around(axis, Radial::Knot { c: c as f64 });
-    let omega = integrate(
-        &cone,
-        (32, 64),
-        |w| if w.dot(axis) >= c { 1.0 } else { 0.0 },
-    );
-    let exact = 2.0 * PI * (1.0 - c as f64);
-    assert!((omega - exact).abs() < 1e-5 * exact, "{omega} vs {exact}");
-    // A unit square at height 1 seen from below its corner, on a window chart whose cell
-    // edges include the square's: atan(a b / (h sqrt(a^2 + b^2 + h^2))) = atan(1 / sqrt(3)).
-    let window = PlaneWindowChart::new(Vec3::ZERO, Vec3::Z, Vec3::X, Vec3::Y, 0.5);
-    let inside = |w: Vec3| {
-        let q = w / w.z;
-        if w.z > 0.0 && (0.0..=1.0).contains(&q.x) && (0.0..=1.0).contains(&q.y) {
-            1.0
-        } else {
-            0.0
-        }
-    };
-    let omega = integrate(&window, (32, 32), inside);
-    let exact = (1.0f64 / 3.0f64.sqrt()).atan();
-    assert!((omega - exact).abs() < 1e-5 * exact, "{omega} vs {exact}");
-    // The charts invert each other.
-    let uv = DVec2::new(0.3, 0.7);
-    for chart in [&sphere as &dyn Chart, &cone, &window] {
-        let back = chart.to_uv(chart.at_uv(uv).0).expect("on the chart");
-        assert!((back - uv).abs().max_element() < 1e-6, "{back}");
-    }
 }
 
 /// The GGX distributions are normalised: `integral D(wm) cos(theta_m) = 1` and

@@ -1,0 +1,40 @@
+//! `pt-testkit`: the statistical test machinery the stages' tests share, so that every stage
+//! (and the sampling routines a later stage adds) is tested by one harness, not by copies.
+//!
+//! - [`chi2`]: chi-square goodness-of-fit tests of sampling routines against their densities.
+//!
+//! Only ever a dev-dependency. pt-core's integration tests may use it too (cargo allows that
+//! dev-dependency cycle: they link the same pt-core as this crate); pt-core's unit tests must
+//! not, since they are built against a second copy of pt-core whose types differ from ours.
+
+pub mod chi2;
+
+/// The per-test significance level that keeps the family-wise level at `alpha` over `n`
+/// independent tests (Šidák's correction): `1 - (1 - alpha)^(1/n)`.
+///
+/// # Panics
+/// If `alpha` is not in `(0, 1)` or `n` is zero.
+pub fn sidak_alpha(alpha: f64, n: usize) -> f64 {
+    assert!(
+        alpha > 0.0 && alpha < 1.0,
+        "a significance level lies in (0, 1), got {alpha}"
+    );
+    assert!(n > 0, "Šidák's correction needs at least one test");
+    1.0 - (1.0 - alpha).powf(1.0 / n as f64)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sidak_alpha;
+
+    /// One test keeps the level; 27 tests at 0.01 give the chi-square suite's 3.72e-4; the
+    /// corrected level is a little above Bonferroni's `alpha / n`.
+    #[test]
+    fn sidak_alpha_matches_known_levels() {
+        assert!((sidak_alpha(0.05, 1) - 0.05).abs() < 1e-15);
+        assert!((sidak_alpha(0.01, 27) - 3.7216e-4).abs() < 1e-8);
+        let (alpha, n) = (0.01, 1728);
+        let a = sidak_alpha(alpha, n);
+        assert!(a > alpha / n as f64 && a < 1.01 * alpha / n as f64, "{a}");
+    }
+}
