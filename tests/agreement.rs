@@ -8,7 +8,8 @@
 use mc_estimator::{DirectLighting, Heuristic, Strategy};
 use pt_core::builtin;
 use pt_core::light::LightSelect;
-use pt_tests::{agreement, render_with};
+use pt_testkit::ztest::{agreement, sidak_critical_z};
+use pt_tests::render_with;
 use whitted::{GlassMode, Whitted};
 
 /// Whitted's tracer on scenes without mirrors or glass is stage 1's direct lighting: it must
@@ -56,12 +57,7 @@ fn path_tracers_agree_on_cornell() {
     let scene = builtin::cornell();
     let (w, h, d) = (24, 24, 5);
     let reference = render_with(&scene, &PathTracer::new(d, Sampling::Mis), w, h, 8192, 0);
-    let n = (w * h * 3) as f64;
-    let alpha_pixel = 1.0 - (1.0f64 - 0.01).powf(1.0 / n);
-    assert!(
-        (alpha_pixel - 5.8e-6).abs() < 1e-6,
-        "critical value below assumes alpha {alpha_pixel}"
-    );
+    let critical_z = sidak_critical_z(0.01, (w * h * 3) as usize);
     let candidates: [(Box<dyn Integrator>, u32); 4] = [
         (Box::new(Kajiya { max_depth: d }), 8192),
         (Box::new(DirectIndirect::new(d)), 512),
@@ -70,7 +66,7 @@ fn path_tracers_agree_on_cornell() {
     ];
     for (i, spp) in candidates {
         let r = pt_tests::render_with(&scene, i.as_ref(), w, h, spp, 0);
-        let ag = pt_tests::agreement_at(&r.film, &reference.film, 4.45);
+        let ag = pt_testkit::ztest::agreement_at(&r.film, &reference.film, critical_z);
         assert!(ag.accepted >= 0.99, "{}: {ag:?}", i.name());
         assert!(ag.mean_z < 4.0, "{}: {ag:?}", i.name());
     }

@@ -1,4 +1,5 @@
-//! Shared helpers of the workspace-level tests.
+//! Shared render helpers of the workspace-level tests (their statistical comparisons are in
+//! `pt_testkit`).
 
 use pt_core::Integrator;
 use pt_core::image_io::{Format, RgbImage};
@@ -34,46 +35,4 @@ pub fn png_bytes(r: &Render) -> Vec<u8> {
     }
     .encode(Format::Png, 0.0, Path::new("snapshot.png"))
     .expect("PNG encoding of a finite image succeeds")
-}
-
-/// Statistical agreement of two renders with the same expected image.
-#[derive(Clone, Copy, Debug)]
-pub struct Agreement {
-    /// Fraction of pixel channels whose two-sided Z-test accepts at alpha = 0.01.
-    pub accepted: f64,
-    /// Difference of the image means in combined standard errors.
-    pub mean_z: f64,
-}
-
-/// Compares two films pixel by pixel (Z-test on the means with both variances, alpha = 0.01
-/// two-sided, critical value 2.576) and as a whole (image means).
-pub fn agreement(a: &pt_core::film::Film, b: &pt_core::film::Film) -> Agreement {
-    agreement_at(a, b, 2.576)
-}
-
-/// [`agreement`] with a given critical value of the per-channel two-sided Z-test.
-pub fn agreement_at(
-    a: &pt_core::film::Film,
-    b: &pt_core::film::Film,
-    critical_z: f64,
-) -> Agreement {
-    let mut accepted = 0usize;
-    let mut total = 0usize;
-    for (pa, pb) in a.pixels.iter().zip(&b.pixels) {
-        for c in 0..3 {
-            let (ea, eb) = (pa.channels[c], pb.channels[c]);
-            let se = (ea.variance_of_mean() + eb.variance_of_mean()).sqrt();
-            let d = (ea.mean - eb.mean).abs();
-            total += 1;
-            if d <= critical_z * se || d < 1e-9 {
-                accepted += 1;
-            }
-        }
-    }
-    let (ma, sa) = a.mean_with_standard_error();
-    let (mb, sb) = b.mean_with_standard_error();
-    Agreement {
-        accepted: accepted as f64 / total as f64,
-        mean_z: (ma - mb).abs() / (sa * sa + sb * sb).sqrt(),
-    }
 }
