@@ -2,60 +2,29 @@
 //! answer exactly what a brute-force loop over [`Scene::intersect_prim`] answers.
 //!
 //! Scenes mix triangles, parallelograms and spheres (1 to 200 primitives, some of the planar
-//! ones axis-aligned so that leaf boxes are flat, as in the Cornell box) and are built with
-//! [`SceneBuilder`], so the test also covers the builder's reordering of primitives into BVH
-//! leaf order. Half of the rays aim at a point sampled on a primitive, so most of them hit.
+//! ones axis-aligned so that leaf boxes are flat, as in the Cornell box), drawn and built with
+//! `SceneBuilder` by `pt_testkit::random`, so the test also covers the builder's reordering of
+//! primitives into BVH leaf order. Half of the rays aim at a point sampled on a primitive, so most of them hit.
 
 use glam::{Vec2, Vec3};
 use proptest::prelude::*;
 use proptest::sample::Index;
 use proptest::test_runner::RngSeed;
-use pt_core::camera::CameraDesc;
-use pt_core::material::Material;
 use pt_core::shape::Shape;
-use pt_core::{Hit, Ray, Rgb, Scene, SceneBuilder};
+use pt_core::{Hit, Ray, Scene};
+use pt_testkit::random::{ShapeSizes, scene_of, shape, uniform, unit2, v3};
 
 /// Half the side of the cube the scenes live in.
 const EXTENT: f32 = 10.0;
 
-/// A uniform float in `[lo, hi)` on a grid of `2^24` steps (proptest's own float ranges can
-/// trip a debug assertion in its sampler, so floats are made from integers).
-fn uniform(lo: f32, hi: f32) -> impl Strategy<Value = f32> {
-    (0u32..1 << 24).prop_map(move |i| lo + (hi - lo) * (i as f32 / 16_777_216.0))
-}
-
-fn v3(r: f32) -> impl Strategy<Value = Vec3> {
-    (uniform(-r, r), uniform(-r, r), uniform(-r, r)).prop_map(|(x, y, z)| Vec3::new(x, y, z))
-}
-
-fn unit2() -> impl Strategy<Value = Vec2> {
-    (uniform(0.0, 1.0), uniform(0.0, 1.0)).prop_map(|(x, y)| Vec2::new(x, y))
-}
-
-/// Two edge vectors: either arbitrary, or along two coordinate axes (flat boxes).
-fn edges() -> impl Strategy<Value = (Vec3, Vec3)> {
-    prop_oneof![
-        3 => (v3(3.0), v3(3.0)),
-        1 => (0usize..3, 1usize..3, uniform(0.1, 3.0), uniform(0.1, 3.0), any::<bool>()).prop_map(
-            |(a, da, la, lb, flip)| {
-                let b = (a + da) % 3;
-                let (mut e1, mut e2) = (Vec3::ZERO, Vec3::ZERO);
-                e1[a] = la;
-                e2[b] = lb;
-                if flip { (e2, e1) } else { (e1, e2) }
-            }
-        ),
-    ]
-}
-
-fn shape() -> impl Strategy<Value = Shape> {
-    prop_oneof![
-        (v3(EXTENT), edges()).prop_map(|(p0, (e1, e2))| Shape::Triangle { p0, e1, e2 }),
-        (v3(EXTENT), edges()).prop_map(|(p0, (e1, e2))| Shape::Parallelogram { p0, e1, e2 }),
-        (v3(EXTENT), uniform(0.05, 2.0))
-            .prop_map(|(center, radius)| Shape::Sphere { center, radius }),
-    ]
-}
+/// The shapes of the scenes: corners and centres in the cube, edges up to ~5 long.
+const SIZES: ShapeSizes = ShapeSizes {
+    extent: EXTENT,
+    edge: 3.0,
+    min_axis_edge: 0.1,
+    min_radius: 0.05,
+    max_radius: 2.0,
+};
 
 /// How a test ray is made.
 #[derive(Clone, Debug)]
@@ -76,23 +45,6 @@ fn ray_spec() -> impl Strategy<Value = RaySpec> {
             u
         }),
     ]
-}
-
-fn build(shapes: &[Shape]) -> Scene {
-    let camera = CameraDesc {
-        from: Vec3::new(0.0, 0.0, 3.0 * EXTENT),
-        to: Vec3::ZERO,
-        up: Vec3::Y,
-        fov_deg: 40.0,
-        lens_radius: 0.0,
-        focus_distance: 1.0,
-    };
-    let mut b = SceneBuilder::new("bvh-test", camera);
-    let m = b.material(Material::diffuse(Rgb::splat(0.5)));
-    for s in shapes {
-        b.shape(*s, m, None);
-    }
-    b.build()
 }
 
 fn make_ray(scene: &Scene, spec: &RaySpec) -> Option<Ray> {
@@ -186,10 +138,10 @@ proptest! {
     /// a random `t_max`.
     #[test]
     fn closest_hit_matches_brute_force(
-        shapes in prop::collection::vec(shape(), 1..200),
+        shapes in prop::collection::vec(shape(SIZES), 1..200),
         rays in prop::collection::vec((ray_spec(), uniform(0.0, 1.5)), 32),
     ) {
-        let scene = build(&shapes);
+        let scene = scene_of("bvh-test", &shapes);
         prop_assert_eq!(scene.prims.len(), shapes.len());
         for (spec, frac) in &rays {
             let Some(ray) = make_ray(&scene, spec) else { continue };
@@ -206,10 +158,10 @@ proptest! {
     /// hit (where the slab test's entry distance and the shape's `t` are compared).
     #[test]
     fn any_hit_matches_brute_force(
-        shapes in prop::collection::vec(shape(), 1..200),
+        shapes in prop::collection::vec(shape(SIZES), 1..200),
         rays in prop::collection::vec((ray_spec(), uniform(0.0, 1.5)), 32),
     ) {
-        let scene = build(&shapes);
+        let scene = scene_of("bvh-test", &shapes);
         for (spec, frac) in &rays {
             let Some(ray) = make_ray(&scene, spec) else { continue };
             let t_maxes = [
@@ -265,7 +217,7 @@ fn rays_in_a_box_face_plane_hit() {
         radius: 1.0,
     };
     for shapes in [vec![tri], vec![tri, far]] {
-        let scene = build(&shapes);
+        let scene = scene_of("bvh-test", &shapes);
         for dx in [0.0f32, -0.0] {
             let ray = Ray::new(Vec3::new(0.0, 0.0, 0.0), Vec3::new(dx, 0.0, -1.0));
             let reference = brute_force(&scene, &ray).expect("the ray meets the triangle's edge");

@@ -18,50 +18,21 @@ use glam::{DVec3, Vec2, Vec3};
 use proptest::prelude::*;
 use proptest::sample::{Index, select};
 use proptest::test_runner::RngSeed;
-use pt_core::camera::CameraDesc;
 use pt_core::light::LightPoint;
-use pt_core::material::Material;
 use pt_core::sampling::square_to_uniform_sphere;
 use pt_core::shape::{Shape, ShapeHit};
-use pt_core::{Hit, Ray, Rgb, Scene, SceneBuilder};
+use pt_core::{Hit, Ray, Scene};
+use pt_testkit::random::{ShapeSizes, scene_of, shape, uniform, unit2, v3};
 
-/// A uniform float in `[lo, hi)` on a grid of `2^24` steps (proptest's own float ranges can
-/// trip a debug assertion in its sampler, so floats are made from integers).
-fn uniform(lo: f32, hi: f32) -> impl Strategy<Value = f32> {
-    (0u32..1 << 24).prop_map(move |i| lo + (hi - lo) * (i as f32 / 16_777_216.0))
-}
-
-fn v3(r: f32) -> impl Strategy<Value = Vec3> {
-    (uniform(-r, r), uniform(-r, r), uniform(-r, r)).prop_map(|(x, y, z)| Vec3::new(x, y, z))
-}
-
-fn unit2() -> impl Strategy<Value = Vec2> {
-    (uniform(0.0, 1.0), uniform(0.0, 1.0)).prop_map(|(x, y)| Vec2::new(x, y))
-}
-
-/// Two edges of length up to ~1.7: arbitrary, or along two coordinate axes.
-fn edges() -> impl Strategy<Value = (Vec3, Vec3)> {
-    prop_oneof![
-        3 => (v3(1.0), v3(1.0)),
-        1 => (0usize..3, 1usize..3, uniform(0.05, 1.0), uniform(0.05, 1.0), any::<bool>()).prop_map(
-            |(a, da, la, lb, flip)| {
-                let (mut e1, mut e2) = (Vec3::ZERO, Vec3::ZERO);
-                e1[a] = la;
-                e2[(a + da) % 3] = lb;
-                if flip { (e2, e1) } else { (e1, e2) }
-            }
-        ),
-    ]
-}
-
-/// A shape of size ~1 near the origin (scaled and moved by [`place`]).
-fn unit_shape() -> impl Strategy<Value = Shape> {
-    prop_oneof![
-        (v3(1.0), edges()).prop_map(|(p0, (e1, e2))| Shape::Triangle { p0, e1, e2 }),
-        (v3(1.0), edges()).prop_map(|(p0, (e1, e2))| Shape::Parallelogram { p0, e1, e2 }),
-        (v3(1.0), uniform(0.05, 1.0)).prop_map(|(center, radius)| Shape::Sphere { center, radius }),
-    ]
-}
+/// Shapes of size ~1 near the origin (scaled and moved by [`place`]): corners and centres in
+/// `[-1, 1)^3`, edges of length up to ~1.7.
+const UNIT_SIZES: ShapeSizes = ShapeSizes {
+    extent: 1.0,
+    edge: 1.0,
+    min_axis_edge: 0.05,
+    min_radius: 0.05,
+    max_radius: 1.0,
+};
 
 /// `s` scaled by `scale` about the origin, then translated by `offset`.
 fn place(s: &Shape, scale: f32, offset: Vec3) -> Shape {
@@ -138,7 +109,7 @@ fn setup(min_sin_angle: f32) -> impl Strategy<Value = Setup> {
         select(vec![1e-3f32, 1e-1, 1.0, 1e2, 1e4]),
         select(vec![0.0f32, 1.0, 10.0, 100.0]),
         v3(1.0),
-        prop::collection::vec(unit_shape(), 2..7),
+        prop::collection::vec(shape(UNIT_SIZES), 2..7),
     )
         .prop_map(|(scale, reach, dir, shapes)| {
             let offset = dir * reach * scale;
@@ -156,24 +127,13 @@ fn setup(min_sin_angle: f32) -> impl Strategy<Value = Setup> {
 
 /// The scene of `setup`, checking that every shape lies within `3 scale` of `offset`.
 fn build(setup: &Setup) -> Scene {
-    let camera = CameraDesc {
-        from: Vec3::Z,
-        to: Vec3::ZERO,
-        up: Vec3::Y,
-        fov_deg: 40.0,
-        lens_radius: 0.0,
-        focus_distance: 1.0,
-    };
-    let mut b = SceneBuilder::new("robust-origins", camera);
-    let m = b.material(Material::diffuse(Rgb::splat(0.5)));
     let reach = Vec3::splat(3.0 * setup.scale * (1.0 + 1e-5));
     for s in &setup.shapes {
         let bounds = s.bounds();
         assert!(bounds.min.cmpge(setup.offset - reach).all());
         assert!(bounds.max.cmple(setup.offset + reach).all());
-        b.shape(*s, m, None);
     }
-    b.build()
+    scene_of("robust-origins", &setup.shapes)
 }
 
 /// How a point on a shape is found.

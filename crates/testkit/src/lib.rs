@@ -4,12 +4,14 @@
 //! - [`chi2`]: chi-square goodness-of-fit tests of sampling routines against their densities.
 //! - [`ztest`]: per-pixel Z-tests of two films, the normal quantile and Šidák-corrected
 //!   critical values.
+//! - [`random`]: proptest strategies for random floats, vectors, shapes and small scenes.
 //!
 //! Only ever a dev-dependency. pt-core's integration tests may use it too (cargo allows that
 //! dev-dependency cycle: they link the same pt-core as this crate); pt-core's unit tests must
 //! not, since they are built against a second copy of pt-core whose types differ from ours.
 
 pub mod chi2;
+pub mod random;
 pub mod ztest;
 
 /// The per-test significance level that keeps the family-wise level at `alpha` over `n`
