@@ -7,7 +7,8 @@
 
 use pt_core::builtin;
 use pt_core::render::RenderSettings;
-use pt_tests::{agreement, render_stage};
+use pt_testkit::ztest::{agreement, agreement_at, sidak_critical_z};
+use pt_tests::render_stage;
 
 /// Whitted's tracer on scenes without mirrors or glass is stage 1's direct lighting: it must
 /// agree with the MIS estimator (a different estimator of the same image).
@@ -31,7 +32,7 @@ fn whitted_agrees_with_direct_lighting_without_specular_surfaces() {
 /// Stages 3 and 4 on `cornell` at equal max depth (5): Kajiya, direct + indirect, iterative
 /// NEE-only and iterative MIS against a shared reference (iterative MIS, 8192 spp, another
 /// seed). Per-pixel Z-test with Sidak correction over the 24x24x3 pixel channels
-/// (alpha = 0.01 overall: critical |z| = 4.45); pass when at least 99% of channels accept;
+/// (alpha = 0.01 overall: critical |z| = 4.53); pass when at least 99% of channels accept;
 /// image means within 4 standard errors.
 ///
 /// Kajiya gets 8192 spp: where the box is lit only indirectly its estimate is dominated by
@@ -52,12 +53,7 @@ fn path_tracers_agree_on_cornell() {
         &scene,
         &reference_settings,
     );
-    let n = (w * h * 3) as f64;
-    let alpha_pixel = 1.0 - (1.0f64 - 0.01).powf(1.0 / n);
-    assert!(
-        (alpha_pixel - 5.8e-6).abs() < 1e-6,
-        "critical value below assumes alpha {alpha_pixel}"
-    );
+    let critical_z = sidak_critical_z(0.01, (w * h * 3) as usize);
     let candidates = [
         ("recursive-pt", "--integrator kajiya", 8192),
         ("recursive-pt", "--integrator direct-indirect", 512),
@@ -67,7 +63,7 @@ fn path_tracers_agree_on_cornell() {
     for (stage, options, spp) in candidates {
         let options = format!("{options} --max-depth 5");
         let r = render_stage(stage, &options, &scene, &RenderSettings::new(w, h, spp));
-        let ag = pt_tests::agreement_at(&r.film, &reference.film, 4.45);
+        let ag = agreement_at(&r.film, &reference.film, critical_z);
         assert!(ag.accepted >= 0.99, "{stage} {options}: {ag:?}");
         assert!(ag.mean_z < 4.0, "{stage} {options}: {ag:?}");
     }
