@@ -8,13 +8,11 @@
 //! (two-sided p = 6.3e-5 per check for a correct estimator), plus 1e-4 relative for f32
 //! rounding where an estimator has zero variance. Seeds are fixed.
 
-use pt_core::builtin::{self, PLANE_LIGHT_ALBEDO, plane_light_irradiance};
-use pt_core::camera::CameraDesc;
-use pt_core::glam::Vec3;
-use pt_core::material::Material;
+use pt_core::Scene;
+use pt_core::builtin;
 use pt_core::render::RenderSettings;
 use pt_core::technique::{StageError, Technique, Transport};
-use pt_core::{Rgb, Scene};
+use pt_testkit::known;
 
 /// Runs `check` on the technique of every variant of every stage whose transport is in
 /// `transports`, with `--max-depth depth` where the stage takes a depth. Variants that
@@ -73,50 +71,26 @@ fn check_mean(
     );
 }
 
-/// `scene` seen through a 2-degree camera at `(0, 0, 4)` aimed at the origin: every pixel
-/// sees the middle of the unit sphere of the furnace scenes.
-fn looking_at_the_sphere(mut scene: Scene) -> Scene {
-    scene.camera = CameraDesc {
-        from: Vec3::new(0.0, 0.0, 4.0),
-        to: Vec3::ZERO,
-        up: Vec3::Y,
-        fov_deg: 2.0,
-        lens_radius: 0.0,
-        focus_distance: 4.0,
-    };
-    scene
-}
-
 /// `furnace`: a convex diffuse sphere of albedo 0.8 in a constant environment of radiance 1
 /// reflects exactly 0.8, whatever the depth (its reflected rays never meet it again): 40 000
 /// samples per technique.
 #[test]
 fn furnace_sphere_reflects_its_albedo() {
-    let scene = looking_at_the_sphere(builtin::furnace());
+    let scene = known::furnace();
     let all = [Transport::Direct, Transport::Specular, Transport::Full];
     for_every_technique(&scene, 3, &all, |what, t| {
-        check_mean(t, &scene, (8, 8, 625, 1), 0.8, what);
+        check_mean(t, &scene, (8, 8, 625, 1), known::FURNACE_ANSWER, what);
     });
 }
 
 /// `plane-light`: the floor under the light's centre reflects `albedo E / pi` with the
 /// polygon-formula irradiance E; nothing else reflects (the lamp is black), so every depth
-/// gives the same answer. A camera half a unit above that point looks straight down with a
-/// field of view of 0.5 degrees (the irradiance changes by less than 1e-5 relative across
-/// it): 102 400 samples per technique.
+/// gives the same answer. A narrow camera looks straight down at that point: 102 400
+/// samples per technique.
 #[test]
 fn plane_light_matches_the_polygon_formula() {
-    let mut scene = builtin::plane_light();
-    scene.camera = CameraDesc {
-        from: Vec3::new(0.0, 0.5, 0.0),
-        to: Vec3::ZERO,
-        up: Vec3::Z,
-        fov_deg: 0.5,
-        lens_radius: 0.0,
-        focus_distance: 0.5,
-    };
-    let expected =
-        PLANE_LIGHT_ALBEDO as f64 * plane_light_irradiance() as f64 / std::f64::consts::PI;
+    let scene = known::plane_light_below_the_light();
+    let expected = known::plane_light_answer();
     let all = [Transport::Direct, Transport::Specular, Transport::Full];
     for_every_technique(&scene, 4, &all, |what, t| {
         check_mean(t, &scene, (8, 8, 1600, 2), expected, what);
@@ -132,7 +106,7 @@ fn closed_furnace_sums_the_bounces() {
     for a in [0.5f64, 0.9] {
         let scene = builtin::load(&format!("furnace-closed:albedo={a}")).expect("valid parameters");
         for d in [1u32, 2, 5, 50] {
-            let full = (1.0 - a.powi(d as i32 + 1)) / (1.0 - a);
+            let full = known::closed_furnace_answer(a, d);
             for_every_technique(&scene, d, &[Transport::Full], |what, t| {
                 check_mean(t, &scene, (4, 4, 256, 0), full, &format!("{what} a {a}"));
             });
@@ -153,13 +127,11 @@ fn closed_furnace_sums_the_bounces() {
 /// (`--emission camera-only`) sees black in the mirror.
 #[test]
 fn mirror_and_glass_spheres_in_a_furnace_show_the_environment() {
-    let mirror = looking_at_the_sphere(builtin::furnace_with(Material::Mirror {
-        reflectance: Rgb::splat(0.9),
-    }));
+    let mirror = known::mirror_furnace();
     let d = 50;
     let specular = [Transport::Specular, Transport::Full];
     for_every_technique(&mirror, d, &specular, |what, t| {
-        check_mean(t, &mirror, (4, 4, 64, 3), 0.9, what);
+        check_mean(t, &mirror, (4, 4, 64, 3), known::MIRROR_REFLECTANCE, what);
     });
     let mut camera_only = pt_tests::technique(
         "recursive-pt",
@@ -175,7 +147,7 @@ fn mirror_and_glass_spheres_in_a_furnace_show_the_environment() {
         "camera-only",
     );
 
-    let glass = looking_at_the_sphere(builtin::furnace_with(Material::Dielectric { eta: 1.5 }));
+    let glass = known::glass_furnace();
     for_every_technique(&glass, d, &[Transport::Full], |what, t| {
         check_mean(t, &glass, (4, 4, 1250, 4), 1.0, what);
     });

@@ -10,13 +10,35 @@ use pt_core::params::{self, Params, Style, split_flags};
 use pt_core::render::{Progress, Render, RenderSettings};
 use pt_core::{Scene, Stage};
 
-/// A stage and what makes its lecture's figures.
+/// A stage, what makes its lecture's figures, and its pictures in the tour.
 #[derive(Clone, Copy, Debug)]
 pub struct Entry {
     /// The stage, as its crate exports it.
     pub stage: Stage,
     /// Writes its lecture's figures into a directory (quick if asked), if it has any.
     pub figures: Option<MakeFigures>,
+    /// Its pictures in `pt tour`.
+    pub tour: &'static [Shot],
+}
+
+/// One picture of the tour: a scene (`*` for every built-in scene), stage options and
+/// samples per pixel.
+#[derive(Clone, Copy, Debug)]
+pub struct Shot {
+    /// A built-in scene name, or `*` for each of them.
+    pub scene: &'static str,
+    /// Stage options, `--name value` pairs.
+    pub options: &'static str,
+    /// Samples per pixel.
+    pub spp: u32,
+}
+
+const fn shot(scene: &'static str, options: &'static str, spp: u32) -> Shot {
+    Shot {
+        scene,
+        options,
+        spp,
+    }
 }
 
 /// Every stage, in lecture order; the last is the default of `pt render`.
@@ -24,22 +46,43 @@ pub const STAGES: &[Entry] = &[
     Entry {
         stage: pt_core::integrator::DEBUG_STAGE,
         figures: None,
+        tour: &[
+            shot("*", "--aov normals", 4),
+            shot("*", "--aov albedo", 4),
+            shot("*", "--aov distance", 4),
+        ],
     },
     Entry {
         stage: mc_estimator::STAGE,
         figures: Some(figures::mc_estimator::run),
+        tour: &[shot("*", "--strategy mis", 16)],
     },
     Entry {
         stage: whitted::STAGE,
         figures: Some(figures::whitted::run),
+        tour: &[
+            shot("mirrors", "--light-samples 4", 8),
+            shot("glass", "--light-samples 4", 8),
+            shot("whitted", "--light-samples 4", 8),
+        ],
     },
     Entry {
         stage: recursive_pt::STAGE,
         figures: Some(figures::recursive_pt::run),
+        tour: &[
+            shot("cornell", "--integrator kajiya", 16),
+            shot("cornell", "--integrator direct-indirect", 16),
+        ],
     },
     Entry {
         stage: iterative_pt::STAGE,
         figures: Some(figures::iterative_pt::run),
+        tour: &[
+            shot("cornell", "--sampling mis", 16),
+            shot("glossy-lights", "--sampling mis", 16),
+            shot("env-sun", "--sampling mis", 16),
+            shot("whitted", "--sampling mis", 16),
+        ],
     },
 ];
 

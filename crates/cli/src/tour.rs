@@ -34,48 +34,34 @@ impl Default for TourArgs {
     }
 }
 
-/// One picture of the tour.
+/// One picture of the tour: a stage, its options, a built-in scene and samples per pixel.
 struct Entry {
     stage: &'static str,
-    /// Stage options, `--name value` pairs.
-    options: String,
+    options: &'static str,
     scene: &'static str,
     spp: u32,
 }
 
-impl Entry {
-    fn new(stage: &'static str, options: &str, scene: &'static str, spp: u32) -> Self {
-        Entry {
-            stage,
-            options: options.to_string(),
-            scene,
-            spp,
-        }
-    }
-}
-
-/// The pictures of the tour, stage by stage in lecture order: the debug views and direct
-/// light of every scene, then each later stage on its lecture's scenes (at the depth each
-/// scene suggests, or the stage's default).
+/// The pictures of the tour, stage by stage in lecture order, from each stage's entry (at
+/// the depth each scene suggests, or the stage's default).
 fn entries() -> Vec<Entry> {
     let mut v = Vec::new();
-    for scene in builtin::names() {
-        for aov in ["normals", "albedo", "distance"] {
-            v.push(Entry::new("debug", &format!("--aov {aov}"), scene, 4));
+    for e in STAGES {
+        for shot in e.tour {
+            let scenes = if shot.scene == "*" {
+                builtin::names()
+            } else {
+                vec![shot.scene]
+            };
+            for scene in scenes {
+                v.push(Entry {
+                    stage: e.stage.name,
+                    options: shot.options,
+                    scene,
+                    spp: shot.spp,
+                });
+            }
         }
-    }
-    for scene in builtin::names() {
-        v.push(Entry::new("mc-estimator", "--strategy mis", scene, 16));
-    }
-    for scene in ["mirrors", "glass", "whitted"] {
-        v.push(Entry::new("whitted", "--light-samples 4", scene, 8));
-    }
-    for integrator in ["kajiya", "direct-indirect"] {
-        let options = format!("--integrator {integrator}");
-        v.push(Entry::new("recursive-pt", &options, "cornell", 16));
-    }
-    for scene in ["cornell", "glossy-lights", "env-sun", "whitted"] {
-        v.push(Entry::new("iterative-pt", "--sampling mis", scene, 16));
     }
     v
 }
@@ -103,9 +89,8 @@ pub fn run(args: &TourArgs) -> Result<(), CliError> {
             ..RenderSettings::new(width, height, e.spp)
         };
         let bar = progress_bar(&format!("{} {} {}", e.stage, e.options, e.scene));
-        let rendered = stages::render_with(e.stage, &e.options, &scene, &settings, &|f| {
-            advance(&bar, f)
-        })?;
+        let rendered =
+            stages::render_with(e.stage, e.options, &scene, &settings, &|f| advance(&bar, f))?;
         bar.finish_and_clear();
         let image = RgbImage {
             width,

@@ -5,12 +5,14 @@
 //! - [`ztest`]: per-pixel Z-tests of two films, the normal quantile and Šidák-corrected
 //!   critical values.
 //! - [`random`]: proptest strategies for random floats, vectors, shapes and small scenes.
+//! - [`known`]: the known-answer scenes and their answers in closed form.
 //!
 //! Only ever a dev-dependency. pt-core's integration tests may use it too (cargo allows that
 //! dev-dependency cycle: they link the same pt-core as this crate); pt-core's unit tests must
 //! not, since they are built against a second copy of pt-core whose types differ from ours.
 
 pub mod chi2;
+pub mod known;
 pub mod random;
 pub mod ztest;
 
