@@ -2,6 +2,7 @@
 
 use crate::color::Rgb;
 use crate::estimate::Estimate;
+use crate::image_io::Channels;
 
 /// The samples of one pixel: one running [`Estimate`] per channel.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -64,6 +65,43 @@ impl Film {
             .collect()
     }
 
+    /// The variance of every pixel's mean, per channel, row-major (the film's own estimate of
+    /// its squared error).
+    pub fn variance_of_mean(&self) -> Vec<f64> {
+        self.pixels
+            .iter()
+            .flat_map(|p| p.variance_of_mean())
+            .collect()
+    }
+
+    /// The film as EXR channels: the mean as `R`, `G`, `B`, the variance of each mean as
+    /// `variance.R`, `variance.G`, `variance.B`, and the sample count as `count`.
+    pub fn to_channels(&self) -> Channels {
+        let mut channels = Vec::new();
+        for (c, name) in ["R", "G", "B"].iter().enumerate() {
+            channels.push((
+                name.to_string(),
+                self.pixels.iter().map(|p| p.mean()[c] as f32).collect(),
+            ));
+            channels.push((
+                format!("variance.{name}"),
+                self.pixels
+                    .iter()
+                    .map(|p| p.variance_of_mean()[c] as f32)
+                    .collect(),
+            ));
+        }
+        channels.push((
+            "count".to_string(),
+            self.pixels.iter().map(|p| p.count() as f32).collect(),
+        ));
+        Channels {
+            width: self.width,
+            height: self.height,
+            channels,
+        }
+    }
+
     /// The mean over all pixels, per channel.
     pub fn mean_rgb(&self) -> [f64; 3] {
         let mut s = [0.0; 3];
@@ -75,17 +113,47 @@ impl Film {
         s.map(|v| v / self.pixels.len().max(1) as f64)
     }
 
-    /// The image mean over pixels and channels with its standard error, from the per-pixel
-    /// variances (pixels are independent).
+    /// The image mean over pixels and channels with its standard error.
+    ///
+    /// Pixels are independent, but a pixel's three channels come from the same samples and
+    /// may be correlated (in a grey scene perfectly). The film keeps no covariances, so the
+    /// standard error of a pixel's channel average is bounded by the average of its channels'
+    /// standard errors (exact for perfectly correlated channels, an overestimate otherwise):
+    /// tests built on it are conservative, never too strict.
     pub fn mean_with_standard_error(&self) -> (f64, f64) {
-        let n = (self.pixels.len() * 3).max(1) as f64;
+        let n = self.pixels.len().max(1) as f64;
         let mean = self.mean_rgb().iter().sum::<f64>() / 3.0;
         let var: f64 = self
             .pixels
             .iter()
-            .map(|p| p.variance_of_mean().iter().sum::<f64>())
+            .map(|p| {
+                let se = p.variance_of_mean().map(f64::sqrt).iter().sum::<f64>() / 3.0;
+                se * se
+            })
             .sum::<f64>()
             / (n * n);
         (mean, var.sqrt())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Grey samples make the three channels one variable: the image mean's standard error is
+    /// then that of one channel, not smaller by sqrt(3).
+    #[test]
+    fn correlated_channels_do_not_shrink_the_standard_error() {
+        let mut film = Film::new(2, 1);
+        for (i, p) in film.pixels.iter_mut().enumerate() {
+            for k in 0..100 {
+                p.add(Rgb::splat(((k + i) % 2) as f32));
+            }
+        }
+        let (mean, se) = film.mean_with_standard_error();
+        assert!((mean - 0.5).abs() < 1e-12);
+        let one_channel = film.pixels[0].variance_of_mean()[0];
+        let expected = (2.0 * one_channel).sqrt() / 2.0;
+        assert!((se - expected).abs() < 1e-12, "{se} vs {expected}");
     }
 }
