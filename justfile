@@ -129,3 +129,40 @@ exercise-sampling:
             cargo run --release -q -- compare out/exercises/$scene-$s.pfm out/exercises/$scene-reference.pfm
         done
     done
+
+# ---- Lecture 5: Russian roulette ----
+
+# Lecture 5, predict then measure: the six roulette rules on cornell at equal time (3 s each, max depth 20), relMSE against seconds in out/exercises/roulette.png.  (pt bench --variant ... --time 3)
+exercise-roulette:
+    #!/usr/bin/env bash
+    set -euo pipefail
+    mkdir -p out/exercises
+    args=()
+    for rule in none fixed:0.25 fixed:0.9 throughput lecture mitsuba; do
+        args+=(--variant "russian-roulette --rr $rule --max-depth 20")
+    done
+    cargo run --release -q -- bench --scene cornell --width 128 --height 128 --time 3 --reference-spp 2048 "${args[@]}" --json out/exercises/roulette.json --plot out/exercises/roulette.png
+
+# Lecture 5, find the bug: a glass sphere in a white furnace must render 1; the throughput rule against the lecture's literal q = 1 - max(beta).  (pt render --stage russian-roulette --scene furnace:material=glass --rr RULE --stats ...)
+exercise-lecture-rule:
+    #!/usr/bin/env bash
+    set -euo pipefail
+    mkdir -p out/exercises
+    echo "furnace:material=glass, 64x64 at 64 spp: every pixel should be 1"
+    for rule in throughput lecture; do
+        json=out/exercises/glass-$rule.json
+        cargo run --release -q -- render --stage russian-roulette --scene furnace:material=glass --rr $rule --rr-min-depth 0 --max-depth 50 --spp 64 --stats $json --out out/exercises/glass-$rule.png > /dev/null
+        mean=$(tr -d ' \n' < $json | sed 's/.*"mean_rgb":\[\([^],]*\).*/\1/')
+        echo "$rule: image mean $mean"
+    done
+
+# Lecture 5, measure: which --rr-min-depth makes the throughput rule most efficient on cornell (2 s each, no depth cap)?  (pt bench --variant "russian-roulette --rr-min-depth N" ...)
+exercise-rr-min-depth:
+    #!/usr/bin/env bash
+    set -euo pipefail
+    mkdir -p out/exercises
+    args=()
+    for n in 0 1 2 3 5 8; do
+        args+=(--variant "russian-roulette --rr throughput --rr-min-depth $n")
+    done
+    cargo run --release -q -- bench --scene cornell --width 128 --height 128 --time 2 --reference-spp 2048 "${args[@]}" --json out/exercises/rr-min-depth.json

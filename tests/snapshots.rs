@@ -88,3 +88,28 @@ fn path_tracers_on_cornell() {
         insta::assert_binary_snapshot!(&format!("cornell-{file}.png"), png_bytes(&r));
     }
 }
+
+/// Stage 5's roulette rules on `cornell-spheres` (64x64, 16 spp, max depth 8): the noise
+/// each rule trades for speed is part of the picture.
+#[test]
+fn roulette_rules_on_cornell_spheres() {
+    let scene = builtin::cornell_spheres();
+    for rule in [
+        "none",
+        "fixed:0.25",
+        "fixed:0.9",
+        "throughput",
+        "lecture",
+        "mitsuba",
+    ] {
+        let options = format!("--rr {rule} --max-depth 8");
+        let r = render_stage(
+            "russian-roulette",
+            &options,
+            &scene,
+            &RenderSettings::new(64, 64, 16),
+        );
+        let file = rule.replace([':', '.'], "-");
+        insta::assert_binary_snapshot!(&format!("roulette-{file}.png"), png_bytes(&r));
+    }
+}

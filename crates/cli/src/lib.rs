@@ -6,11 +6,13 @@
 //! Exit codes: 0 success, 1 failure while working (e.g. a file could not be written),
 //! 2 bad input (unknown scene, stage or option value; malformed scene file).
 
+pub mod bench;
 pub mod compare;
 pub mod error;
 pub mod figures;
 pub mod options;
 pub mod plot;
+pub mod reference;
 pub mod render_cmd;
 pub mod report;
 pub mod scenes;
@@ -43,6 +45,11 @@ enum Command {
     Render(render_cmd::RenderArgs),
     /// Compare two images: MSE, relMSE, mean absolute error and both means.
     Compare(compare::CompareArgs),
+    /// Render a high-sample reference once and cache it (EXR with per-pixel variance).
+    Reference(reference::ReferenceArgs),
+    /// Measure stages and options side by side against one reference: seconds, MSE, relMSE,
+    /// efficiency 1 / (MSE x seconds), at equal spp or equal time.
+    Bench(bench::BenchArgs),
     /// Re-create one lecture's figures and tables into OUT/STAGE/ (images, a log-log plot
     /// of error against samples, table.md).
     Figures(figures::FiguresArgs),
@@ -53,7 +60,9 @@ enum Command {
 
 /// Parses the command line, runs the command and returns the process's exit code.
 pub fn main() -> ExitCode {
-    let command = Cli::command().mut_subcommand("render", options::add_stage_options);
+    let command = Cli::command()
+        .mut_subcommand("render", options::add_stage_options)
+        .mut_subcommand("reference", options::add_stage_options);
     let matches = command.get_matches();
     let cli = match Cli::from_arg_matches(&matches) {
         Ok(cli) => cli,
@@ -78,6 +87,13 @@ pub fn main() -> ExitCode {
             render_cmd::run(&args, &options::given_stage_options(sub))
         }
         Command::Compare(args) => compare::run(&args),
+        Command::Reference(args) => {
+            let sub = matches
+                .subcommand_matches("reference")
+                .expect("the reference subcommand was parsed");
+            reference::run(&args, &options::given_stage_options(sub))
+        }
+        Command::Bench(args) => bench::run(&args),
         Command::Figures(args) => figures::run(&args),
         Command::Tour(args) => tour::run(&args),
     };

@@ -6,7 +6,7 @@ use crate::scenes;
 use crate::stages;
 use clap::Args;
 use pt_core::image_io::{Format, RgbImage, write_atomically};
-use pt_core::render::RenderSettings;
+use pt_core::render::{Clock, RenderSettings};
 use std::path::PathBuf;
 
 /// Options of `pt render` that every stage shares; each stage's own options (`--sampling`,
@@ -49,6 +49,28 @@ pub struct RenderArgs {
     /// Exposure in stops applied to PNG output.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub exposure: f32,
+    /// The clock of --time and of the reported seconds: wall-clock time, or the process's
+    /// CPU time per worker thread (fair on a machine other programs load).
+    #[arg(long, value_enum, default_value_t = ClockArg::Wall)]
+    pub clock: ClockArg,
+}
+
+/// `--clock` on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum ClockArg {
+    /// Wall-clock time.
+    Wall,
+    /// CPU time of the process divided by the worker threads.
+    Cpu,
+}
+
+impl From<ClockArg> for Clock {
+    fn from(c: ClockArg) -> Clock {
+        match c {
+            ClockArg::Wall => Clock::Wall,
+            ClockArg::Cpu => Clock::Cpu,
+        }
+    }
 }
 
 /// Runs `pt render` with the stage options `given` on the command line.
@@ -70,6 +92,7 @@ pub fn run(args: &RenderArgs, given: &[(String, String)]) -> Result<(), CliError
         seed: args.seed,
         threads: args.threads,
         time_limit: args.time,
+        clock: args.clock.into(),
     };
     if settings.width == 0 || settings.height == 0 || settings.spp == 0 {
         return Err(usage("--width, --height and --spp must be at least 1"));

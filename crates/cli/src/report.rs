@@ -2,7 +2,7 @@
 
 use indicatif::{ProgressBar, ProgressStyle};
 use pt_core::params::Params;
-use pt_core::render::{Render, RenderSettings};
+use pt_core::render::{Clock, Render, RenderSettings};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
@@ -53,8 +53,14 @@ pub struct Stats<'a> {
     pub params: BTreeMap<&'static str, String>,
     /// Worker threads (0 = all cores).
     pub threads: usize,
-    /// Wall-clock seconds of the render.
+    /// Seconds of the render on its clock (`clock`).
     pub seconds: f64,
+    /// `wall` or `cpu`: wall-clock seconds, or CPU seconds per worker thread.
+    pub clock: &'static str,
+    /// Wall-clock seconds of the render.
+    pub wall_seconds: f64,
+    /// CPU seconds of the process during the render, summed over its threads.
+    pub cpu_seconds: f64,
     /// Samples per second.
     pub samples_per_second: f64,
     /// Rays per second (closest-hit and shadow).
@@ -101,6 +107,12 @@ impl<'a> Stats<'a> {
             params: params.iter().map(|(n, v)| (n, v.to_string())).collect(),
             threads: settings.threads,
             seconds: st.seconds,
+            clock: match settings.clock {
+                Clock::Wall => "wall",
+                Clock::Cpu => "cpu",
+            },
+            wall_seconds: st.wall_seconds,
+            cpu_seconds: st.cpu_seconds,
             samples_per_second: st.samples_per_second(),
             rays_per_second: st.rays_per_second(),
             closest_rays: st.rays.closest,

@@ -84,6 +84,14 @@ pub const STAGES: &[Entry] = &[
             shot("whitted", "--sampling mis", 16),
         ],
     },
+    Entry {
+        stage: russian_roulette::STAGE,
+        figures: Some(figures::russian_roulette::run),
+        tour: &[
+            shot("cornell", "--rr throughput", 16),
+            shot("cornell-spheres", "--rr throughput", 16),
+        ],
+    },
 ];
 
 /// The most advanced stage.

@@ -1,12 +1,13 @@
 //! `pt tour`: every stage's pictures at a small budget, with an HTML gallery.
 
+use crate::bench;
 use crate::error::CliError;
 use crate::report::{Stats, advance, progress_bar};
 use crate::stages::{self, STAGES};
 use clap::Args;
 use pt_core::builtin;
 use pt_core::image_io::{RgbImage, write_atomically};
-use pt_core::render::RenderSettings;
+use pt_core::render::{Clock, RenderSettings};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -127,10 +128,43 @@ pub fn run(args: &TourArgs) -> Result<(), CliError> {
         });
     }
     print_table(&rows);
+    let bench = stages_at_equal_time(args)?;
+    println!(
+        "\nThe path tracers on cornell at equal time:\n{}",
+        bench::table_md(&bench)
+    );
     let index = args.out_dir.join("index.html");
-    write_atomically(&index, html(&rows).as_bytes())?;
+    write_atomically(&index, html(&rows, &bench).as_bytes())?;
     println!("wrote {} images and {}", rows.len(), index.display());
     Ok(())
+}
+
+/// The stages that solve the rendering equation, on `cornell` at equal time and one depth
+/// (so that they estimate one image): the tour's closing `pt bench` table.
+fn stages_at_equal_time(args: &TourArgs) -> Result<Vec<bench::Row>, CliError> {
+    const VARIANTS: [&str; 4] = [
+        "recursive-pt --integrator kajiya --max-depth 8",
+        "recursive-pt --integrator direct-indirect --max-depth 8",
+        "iterative-pt --sampling mis --max-depth 8",
+        "russian-roulette --rr throughput --max-depth 8",
+    ];
+    let scene = crate::scenes::load("cornell")?;
+    let width = args.max_width.clamp(1, 64);
+    let texts: Vec<String> = VARIANTS.iter().map(|v| v.to_string()).collect();
+    let variants = bench::parse_variants(&texts, &scene)?;
+    let (reference, _) =
+        bench::default_reference(&variants, &scene, (width, width, 1024), args.threads)?;
+    let plan = bench::Plan {
+        budget: bench::Budget::Time(0.5),
+        width,
+        height: width,
+        seed: 0,
+        repeat: 1,
+        threads: args.threads,
+        points: false,
+        clock: Clock::Cpu,
+    };
+    Ok(bench::measure_variants(&scene, &variants, &reference, &plan)?.rows)
 }
 
 fn print_table(rows: &[Row]) {
@@ -146,12 +180,13 @@ fn print_table(rows: &[Row]) {
     }
 }
 
-fn html(rows: &[Row]) -> String {
+fn html(rows: &[Row], bench: &[bench::Row]) -> String {
     let mut s = String::from(
         "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>pt tour</title>\n<style>\
          body{font-family:sans-serif;background:#222;color:#ddd;margin:2em}\
          figure{display:inline-block;margin:0.5em;vertical-align:top;max-width:240px}\
-         img{image-rendering:pixelated;width:240px}figcaption{font-size:0.8em}</style></head><body>\n\
+         img{image-rendering:pixelated;width:240px}figcaption{font-size:0.8em}\
+         table{border-collapse:collapse}td,th{padding:0.2em 0.6em;text-align:right}</style></head><body>\n\
          <h1>pt tour</h1>\n",
     );
     let mut current = "";
@@ -170,6 +205,24 @@ fn html(rows: &[Row]) -> String {
             r.file, r.scene, r.technique, r.scene, r.technique, r.stats
         );
     }
-    s.push_str("</body></html>\n");
+    s.push_str(
+        "<h2>The path tracers on cornell at equal time</h2>\n<p>0.5 CPU seconds per worker \
+         thread each, max depth 8, against a cached reference (<code>pt bench</code>; \
+         efficiency is 1 / (MSE x seconds)).</p>\n<table><tr><th>variant</th><th>spp</th>\
+         <th>seconds</th><th>MSE</th><th>relMSE</th><th>efficiency</th></tr>\n",
+    );
+    for r in bench {
+        let _ = writeln!(
+            s,
+            "<tr><td>{}</td><td>{}</td><td>{:.3}</td><td>{:.4e}</td><td>{:.4e}</td><td>{}</td></tr>",
+            r.variant,
+            r.spp,
+            r.seconds,
+            r.mse,
+            r.relmse,
+            bench::significant(r.efficiency)
+        );
+    }
+    s.push_str("</table>\n</body></html>\n");
     s
 }

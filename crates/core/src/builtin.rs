@@ -40,9 +40,20 @@ pub const BUILTINS: &[Builtin] = &[
     },
     Builtin {
         name: "furnace",
-        summary: "diffuse sphere (albedo 0.8) under a constant environment of radiance 1: 0.8 on the sphere, 1 elsewhere",
-        params: &[],
-        build: |_| furnace(),
+        summary: "a sphere under a constant environment of radiance 1: diffuse (albedo 0.8: 0.8 on it), a mirror (0.9) or glass (1: it absorbs nothing)",
+        params: &[Param {
+            name: "material",
+            kind: Kind::Choice(&["diffuse", "mirror", "glass"]),
+            default: "diffuse",
+            help: "the sphere: diffuse of albedo 0.8, a mirror of reflectance 0.9, or glass of index 1.5",
+        }],
+        build: |p| match p.text("material") {
+            "mirror" => furnace_with(Material::Mirror {
+                reflectance: Rgb::splat(0.9),
+            }),
+            "glass" => furnace_with(Material::Dielectric { eta: 1.5 }),
+            _ => furnace(),
+        },
     },
     Builtin {
         name: "furnace-closed",

@@ -61,6 +61,14 @@ pub enum ImageError {
         /// What is wrong.
         reason: String,
     },
+    /// An EXR file with named channels could not be read or written.
+    #[error("{path}: EXR: {reason}")]
+    Exr {
+        /// The file.
+        path: String,
+        /// What is wrong.
+        reason: String,
+    },
 }
 
 impl Format {
@@ -243,6 +251,103 @@ fn parse_pfm(bytes: &[u8]) -> Result<RgbImage, String> {
     })
 }
 
+/// An image of named channels of `f32` values, row-major, `y` down: what an EXR file holds
+/// beyond RGB (a film's variance and sample count).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Channels {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// (name, one value per pixel), in any order.
+    pub channels: Vec<(String, Vec<f32>)>,
+}
+
+impl Channels {
+    /// The values of channel `name`, if present.
+    pub fn get(&self, name: &str) -> Option<&[f32]> {
+        self.channels
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v.as_slice())
+    }
+
+    /// The `R`, `G`, `B` channels as an image, if all three are present.
+    pub fn rgb(&self) -> Option<RgbImage> {
+        let (r, g, b) = (self.get("R")?, self.get("G")?, self.get("B")?);
+        Some(RgbImage {
+            width: self.width,
+            height: self.height,
+            data: r
+                .iter()
+                .zip(g)
+                .zip(b)
+                .flat_map(|((r, g), b)| [*r, *g, *b])
+                .collect(),
+        })
+    }
+
+    /// Writes the channels to an EXR file at `path`, atomically (lossless compression).
+    ///
+    /// # Panics
+    /// If a channel does not hold one value per pixel.
+    pub fn write_exr(&self, path: &Path) -> Result<(), ImageError> {
+        use exr::prelude::*;
+        let pixels = self.width as usize * self.height as usize;
+        let list: Vec<AnyChannel<FlatSamples>> = self
+            .channels
+            .iter()
+            .map(|(name, values)| {
+                assert_eq!(
+                    values.len(),
+                    pixels,
+                    "channel {name} has one value per pixel"
+                );
+                AnyChannel::new(name.as_str(), FlatSamples::F32(values.clone()))
+            })
+            .collect();
+        let layer = Layer::new(
+            (self.width as usize, self.height as usize),
+            LayerAttributes::default(),
+            Encoding::FAST_LOSSLESS,
+            AnyChannels::sort(SmallVec::from_vec(list)),
+        );
+        let mut bytes = Vec::new();
+        Image::from_layer(layer)
+            .write()
+            .to_buffered(std::io::Cursor::new(&mut bytes))
+            .map_err(|e| ImageError::Exr {
+                path: path.display().to_string(),
+                reason: e.to_string(),
+            })?;
+        write_atomically(path, &bytes)
+    }
+
+    /// Reads every channel of the first layer of the EXR file at `path`.
+    pub fn read_exr(path: &Path) -> Result<Channels, ImageError> {
+        use exr::prelude::*;
+        let fail = |reason: String| ImageError::Exr {
+            path: path.display().to_string(),
+            reason,
+        };
+        let image = read_all_flat_layers_from_file(path).map_err(|e| fail(e.to_string()))?;
+        let layer = image
+            .layer_data
+            .first()
+            .ok_or_else(|| fail("no layer".into()))?;
+        Ok(Channels {
+            width: layer.size.width() as u32,
+            height: layer.size.height() as u32,
+            channels: layer
+                .channel_data
+                .list
+                .iter()
+                .map(|c| (c.name.to_string(), c.sample_data.values_as_f32().collect()))
+                .collect(),
+        })
+    }
+}
+
 /// Writes `bytes` to a temporary file beside `path`, then renames it over `path`.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), ImageError> {
     let io = |source| ImageError::Io {
@@ -284,6 +389,28 @@ mod tests {
             img.write(&p, 0.0).unwrap();
             assert_eq!(RgbImage::read(&p).unwrap(), img);
         }
+    }
+
+    #[test]
+    fn named_channels_round_trip_through_exr() {
+        let dir = tempfile::tempdir().expect("a temporary directory");
+        let path = dir.path().join("c.exr");
+        let channels = Channels {
+            width: 3,
+            height: 2,
+            channels: vec![
+                ("R".into(), vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0]),
+                ("variance.R".into(), vec![1e-9, 0.5, 1e9, 0.0, 7.0, 8.0]),
+                ("count".into(), vec![4.0; 6]),
+            ],
+        };
+        channels.write_exr(&path).expect("written");
+        let back = Channels::read_exr(&path).expect("read back");
+        assert_eq!((back.width, back.height), (3, 2));
+        for (name, values) in &channels.channels {
+            assert_eq!(back.get(name), Some(values.as_slice()), "{name}");
+        }
+        assert!(back.rgb().is_none(), "no G and B channels");
     }
 
     #[test]

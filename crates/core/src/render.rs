@@ -41,9 +41,73 @@ pub struct RenderSettings {
     pub seed: u64,
     /// Worker threads; 0 means one per core.
     pub threads: usize,
-    /// Stop adding samples once this many seconds have passed (progressive rendering);
-    /// `None` renders all `spp`.
+    /// Stop adding samples once this many seconds have passed on `clock` (progressive
+    /// rendering); `None` renders all `spp`.
     pub time_limit: Option<f64>,
+    /// The clock of `time_limit` and of [`RenderStats::seconds`].
+    pub clock: Clock,
+}
+
+/// How the seconds of a render are counted.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Clock {
+    /// Wall-clock time.
+    #[default]
+    Wall,
+    /// The process's CPU time divided by the worker threads: on an idle machine the same as
+    /// wall-clock time, on a loaded one the time the work itself took, so that equal-time
+    /// comparisons stay fair while other programs compete for the cores.
+    Cpu,
+}
+
+/// A running measurement of seconds on a [`Clock`], started with a render.
+pub struct Stopwatch {
+    clock: Clock,
+    threads: f64,
+    wall: Instant,
+    cpu: cpu_time::ProcessTime,
+}
+
+impl Stopwatch {
+    /// Starts now, for a render on `threads` worker threads (0: one per core).
+    pub fn start(clock: Clock, threads: usize) -> Self {
+        let threads = if threads == 0 {
+            std::thread::available_parallelism().map_or(1, |n| n.get())
+        } else {
+            threads
+        };
+        Stopwatch {
+            clock,
+            threads: threads as f64,
+            wall: Instant::now(),
+            cpu: cpu_time::ProcessTime::now(),
+        }
+    }
+
+    /// Seconds on the stopwatch's clock.
+    pub fn seconds(&self) -> f64 {
+        self.read().0
+    }
+
+    /// Seconds on the stopwatch's clock, wall-clock seconds and CPU seconds, read together.
+    pub fn read(&self) -> (f64, f64, f64) {
+        let (wall, cpu) = (self.wall_seconds(), self.cpu_seconds());
+        let seconds = match self.clock {
+            Clock::Wall => wall,
+            Clock::Cpu => cpu / self.threads,
+        };
+        (seconds, wall, cpu)
+    }
+
+    /// Wall-clock seconds since the start.
+    pub fn wall_seconds(&self) -> f64 {
+        self.wall.elapsed().as_secs_f64()
+    }
+
+    /// CPU seconds of the process since the start, summed over its threads.
+    pub fn cpu_seconds(&self) -> f64 {
+        self.cpu.elapsed().as_secs_f64()
+    }
 }
 
 impl RenderSettings {
@@ -56,6 +120,7 @@ impl RenderSettings {
             seed: 0,
             threads: 0,
             time_limit: None,
+            clock: Clock::Wall,
         }
     }
 }
@@ -63,8 +128,12 @@ impl RenderSettings {
 /// What a render cost and what it dropped.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct RenderStats {
-    /// Wall-clock seconds.
+    /// Seconds on the settings' clock.
     pub seconds: f64,
+    /// Wall-clock seconds.
+    pub wall_seconds: f64,
+    /// CPU seconds of the whole process, summed over its threads.
+    pub cpu_seconds: f64,
     /// Samples per pixel rendered (below the settings' `spp` when a time limit stopped it).
     pub spp: u32,
     /// Samples taken (pixels x spp).
@@ -78,12 +147,12 @@ pub struct RenderStats {
 }
 
 impl RenderStats {
-    /// Samples per wall-clock second.
+    /// Samples per second (on the settings' clock).
     pub fn samples_per_second(&self) -> f64 {
         self.samples as f64 / self.seconds.max(1e-9)
     }
 
-    /// Rays per wall-clock second.
+    /// Rays per second (on the settings' clock).
     pub fn rays_per_second(&self) -> f64 {
         self.rays.total() as f64 / self.seconds.max(1e-9)
     }
@@ -244,7 +313,7 @@ pub fn render<I: Integrator + ?Sized>(
     settings: &RenderSettings,
     progress: &Progress<'_>,
 ) -> Render {
-    let start = Instant::now();
+    let watch = Stopwatch::start(settings.clock, settings.threads);
     let renderer = Renderer::new(scene, settings);
     let mut film = Film::new(settings.width, settings.height);
     let mut stats = RenderStats::default();
@@ -254,7 +323,7 @@ pub fn render<I: Integrator + ?Sized>(
         let n = match settings.time_limit {
             None => settings.spp,
             Some(limit) => {
-                let elapsed = start.elapsed().as_secs_f64();
+                let elapsed = watch.seconds();
                 if done > 0 {
                     let per_sample = elapsed / f64::from(done);
                     let affordable = ((limit - elapsed) / per_sample).floor();
@@ -273,7 +342,7 @@ pub fn render<I: Integrator + ?Sized>(
             let t = tiles_done.fetch_add(1, Ordering::Relaxed) + 1;
             progress(match settings.time_limit {
                 None => t as f64 / tile_count as f64,
-                Some(limit) => (start.elapsed().as_secs_f64() / limit).min(1.0),
+                Some(limit) => (watch.seconds() / limit).min(1.0),
             });
         };
         let (_, pass) = renderer.pass(
@@ -289,7 +358,7 @@ pub fn render<I: Integrator + ?Sized>(
     }
     stats.spp = done;
     stats.samples = u64::from(settings.width) * u64::from(settings.height) * u64::from(done);
-    stats.seconds = start.elapsed().as_secs_f64();
+    (stats.seconds, stats.wall_seconds, stats.cpu_seconds) = watch.read();
     Render { film, stats }
 }
 
@@ -338,6 +407,27 @@ mod tests {
         );
         assert_eq!(r.stats.spp, 1);
         assert!(r.film.pixels.iter().all(|p| p.count() == 1));
+    }
+
+    /// On the CPU clock a render on one thread reports the process's CPU seconds, and both
+    /// clocks are always measured. (Other tests run in this process at the same time, so the
+    /// CPU seconds are not the render's alone here.)
+    #[test]
+    fn both_clocks_are_measured() {
+        let scene = builtin::load("cornell").expect("built-in");
+        let settings = RenderSettings {
+            clock: Clock::Cpu,
+            threads: 1,
+            ..RenderSettings::new(32, 32, 16)
+        };
+        let r = render(
+            &scene,
+            &DebugIntegrator { aov: Aov::Albedo },
+            &settings,
+            &|_| {},
+        );
+        assert!(r.stats.cpu_seconds > 0.0 && r.stats.wall_seconds > 0.0);
+        assert_eq!(r.stats.seconds, r.stats.cpu_seconds);
     }
 
     /// Tile states come back in tile order, one per tile.

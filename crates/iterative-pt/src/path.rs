@@ -201,14 +201,19 @@ impl<T: Termination, D: DirectionSampler, R: Recorder> PathTracer<T, D, R> {
             eta_scale *= s.eta * s.eta;
             depth += 1;
 
-            // Possibly terminate the path early.
-            if beta.is_black()
-                || !self
-                    .termination
-                    .survive(depth, &mut beta, eta_scale, sampler)
-            {
+            // ANCHOR: roulette
+            // Possibly terminate the path with Russian roulette: end it with probability q,
+            // else divide beta by the survival probability 1 - q.
+            if beta.is_black() {
                 break;
             }
+            if let Some(q) = self.termination.q(depth, beta, eta_scale) {
+                if sampler.next_1d() < q {
+                    break;
+                }
+                beta /= 1.0 - q;
+            }
+            // ANCHOR_END: roulette
             ray = hit.spawn_ray(s.wi);
         }
         (l, path)

@@ -7,14 +7,14 @@ use recursive_pt::pt_core::material::BsdfSample;
 use recursive_pt::pt_core::{Rgb, Sampler};
 
 // ANCHOR: termination
-/// When to stop a path before `max_depth`.
+/// When to stop a path before `max_depth`: Russian roulette's probability of termination.
 pub trait Termination: Sync {
-    /// Decides after the bounce that brought the path to `depth` whether it goes on.
-    ///
-    /// `beta` is the throughput so far (a policy that stops paths at random divides the
-    /// survivors' `beta` by their survival probability); `eta_scale` is the product of the
-    /// squared relative indices crossed, which `beta` contains as `1 / eta^2` factors.
-    fn survive(&self, depth: u32, beta: &mut Rgb, eta_scale: f32, sampler: &mut Sampler) -> bool;
+    /// The probability `q` of ending the path after the bounce that brought it to `depth`
+    /// (bounces so far) with throughput `beta`, or `None` to play no roulette there (then no
+    /// random number is drawn). The loop ends the path with probability `q` and divides the
+    /// survivors' `beta` by `1 - q`. `eta_scale` is the product of the squared relative
+    /// indices crossed, which `beta` contains as `1 / eta^2` factors.
+    fn q(&self, depth: u32, beta: Rgb, eta_scale: f32) -> Option<f32>;
 
     /// A short name for the integrator's name.
     fn name(&self) -> String;
@@ -26,8 +26,9 @@ pub trait Termination: Sync {
 pub struct NoTermination;
 
 impl Termination for NoTermination {
-    fn survive(&self, _: u32, _: &mut Rgb, _: f32, _: &mut Sampler) -> bool {
-        true
+    #[inline]
+    fn q(&self, _: u32, _: Rgb, _: f32) -> Option<f32> {
+        None
     }
 
     fn name(&self) -> String {

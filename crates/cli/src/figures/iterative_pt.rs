@@ -7,12 +7,13 @@
 //!   `glossy-lights-reference.png` (MIS, another seed);
 //! - `table.md`: the metrics of the difference; RMSE, seconds and efficiency per sampling.
 
-use super::measure::{Measurement, Reference, pixels_seeing, render_png, scene_at_width};
+use super::measure::{Measurement, pixels_seeing, render_png, scene_at_width};
 use super::recursive_pt::{direct_indirect, mean, mis, write_png};
 use crate::error::CliError;
 use pt_core::image_io::write_atomically;
 use pt_core::material::Material;
 use pt_core::metrics;
+use pt_core::metrics::Reference;
 use pt_core::render::RenderSettings;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -133,7 +134,7 @@ fn samplings(dir: &Path, budget: &Budget) -> Result<String, CliError> {
     let label = format!("{name} reference, mis {} spp", settings.spp);
     let png = dir.join(format!("{name}-reference.png"));
     let render = render_png(STAGE, &mis(MAX_DEPTH), &scene, &settings, &label, &png)?;
-    let reference = Reference::new(&render);
+    let reference = Reference::from_film(&render.film);
     let on_plate = pixels_seeing(&scene, &settings, |m| {
         matches!(m, Material::Conductor { .. })
     });

@@ -9,7 +9,7 @@
 //! - `table.md`: RMSE, seconds and efficiency per scene and strategy, RMSE per spp on
 //!   `env-sun` and per plate on `glossy-lights`.
 
-use super::measure::{Measurement, Reference, render_png, scene_at_width};
+use super::measure::{Measurement, render_png, scene_at_width};
 use crate::error::CliError;
 use crate::plot::{LogLogPlot, PowerLaw, Series};
 use pt_core::Scene;
@@ -17,6 +17,7 @@ use pt_core::camera::Camera;
 use pt_core::glam::Vec2;
 use pt_core::image_io::write_atomically;
 use pt_core::material::Material;
+use pt_core::metrics::Reference;
 use pt_core::render::{Render, RenderSettings};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -155,7 +156,7 @@ fn reference(dir: &Path, budget: &Budget, name: &str) -> Result<Reference, CliEr
     let label = format!("{name} reference, mis {} spp", settings.spp);
     let png = dir.join(format!("{name}-reference.png"));
     let render = render_png(STAGE, MIS, &scene, &settings, &label, &png)?;
-    Ok(Reference::new(&render))
+    Ok(Reference::from_film(&render.film))
 }
 
 /// Renders one variant of scene `name` at `spp` into `<name>-<file><suffix>.png` and

@@ -8,7 +8,7 @@ use pt_core::camera::Camera;
 use pt_core::glam::Vec2;
 use pt_core::image_io::RgbImage;
 use pt_core::material::Material;
-use pt_core::metrics;
+use pt_core::metrics::{self, Reference};
 use pt_core::render::{Render, RenderSettings};
 use std::path::Path;
 
@@ -33,49 +33,6 @@ pub fn render_png(
     }
     .write(png, 0.0)?;
     Ok(render)
-}
-
-/// A high-spp reference image, with the noise it still has.
-pub struct Reference {
-    /// Linear RGB, row-major.
-    image: Vec<f32>,
-    /// Each value's variance of the mean (known from the pixel's samples): the reference's
-    /// own expected squared error there.
-    noise: Vec<f64>,
-}
-
-impl Reference {
-    /// The reference made of `render`.
-    pub fn new(render: &Render) -> Self {
-        Reference {
-            image: render.film.to_rgb(),
-            noise: render
-                .film
-                .pixels
-                .iter()
-                .flat_map(|p| p.variance_of_mean())
-                .collect(),
-        }
-    }
-
-    /// The MSE of `image` against the true image over the pixels that `keep` selects (by
-    /// index), estimated as its MSE against the reference less the reference's own noise:
-    /// the two are independent renders, so their variances add. 0 if no pixel is kept.
-    pub fn mse(&self, image: &[f32], keep: impl Fn(usize) -> bool) -> f64 {
-        let (mut sum, mut n) = (0.0, 0usize);
-        for (i, ((a, r), noise)) in image.iter().zip(&self.image).zip(&self.noise).enumerate() {
-            if keep(i / 3) {
-                let d = f64::from(*a) - f64::from(*r);
-                sum += d * d - noise;
-                n += 1;
-            }
-        }
-        if n == 0 {
-            0.0
-        } else {
-            (sum / n as f64).max(0.0)
-        }
-    }
 }
 
 /// Error and cost of one render against a reference.
@@ -147,22 +104,4 @@ pub fn pixels_seeing(
                 .is_some_and(|hit| keep(scene.material(&hit)))
         })
         .collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_reference_noise_is_taken_off_the_mse() {
-        let reference = Reference {
-            image: vec![1.0; 6],
-            noise: vec![0.25; 6],
-        };
-        let image = [2.0, 2.0, 2.0, 1.0, 1.0, 1.0];
-        assert_eq!(reference.mse(&image, |_| true), 0.25);
-        assert_eq!(reference.mse(&image, |p| p == 0), 0.75);
-        assert_eq!(reference.mse(&image, |p| p == 1), 0.0, "never below 0");
-        assert_eq!(reference.mse(&image, |_| false), 0.0);
-    }
 }

@@ -4,6 +4,7 @@ pub mod iterative_pt;
 pub mod mc_estimator;
 pub mod measure;
 pub mod recursive_pt;
+pub mod russian_roulette;
 pub mod whitted;
 
 use crate::error::{CliError, usage};

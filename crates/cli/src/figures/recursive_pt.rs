@@ -13,9 +13,10 @@
 //!   `depth == 0` rule loses (the difference of the two rules, same seed, exposure 0);
 //! - `table.md`: every number above.
 
-use super::measure::{Measurement, Reference, render_png, scene_at_width};
+use super::measure::{Measurement, render_png, scene_at_width};
 use crate::error::CliError;
 use pt_core::image_io::{RgbImage, write_atomically};
+use pt_core::metrics::Reference;
 use pt_core::render::{Render, RenderSettings};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -206,7 +207,7 @@ fn comparison(dir: &Path, budget: &Budget) -> Result<String, CliError> {
         &label,
         &png,
     )?;
-    let reference = Reference::new(&render);
+    let reference = Reference::from_film(&render.film);
 
     let mut rows: Vec<(&str, Measurement)> = Vec::new();
     for (name, file, options) in [

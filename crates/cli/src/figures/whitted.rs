@@ -8,10 +8,11 @@
 //!   table), and the reference they are measured against;
 //! - `table.md`: seconds and rays per pixel of every image, and the comparison's RMSE.
 
-use super::measure::{Reference, pixels_seeing, render_png, scene_at_width};
+use super::measure::{pixels_seeing, render_png, scene_at_width};
 use crate::error::CliError;
 use pt_core::image_io::write_atomically;
 use pt_core::material::Material;
+use pt_core::metrics::Reference;
 use pt_core::render::{Render, RenderSettings};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -232,7 +233,7 @@ fn glass_comparison(dir: &Path, budget: &Budget) -> Result<Comparison, CliError>
     });
     Ok(Comparison {
         rows: vec![both, stochastic, equal_time],
-        reference: Reference::new(&reference.render),
+        reference: Reference::from_film(&reference.render.film),
         glass_pixels,
     })
 }
