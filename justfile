@@ -129,3 +129,7 @@ exercise-sampling:
             cargo run --release -q -- compare out/exercises/$scene-$s.pfm out/exercises/$scene-reference.pfm
         done
     done
+
+# Peer benchmark against Mitsuba 3 on cornell at equal time: seconds, MSE, efficiency table (installs Mitsuba into target/peer-venv; see bench/peer/README.md).  (python3 bench/peer/peer_bench.py)
+peer-bench *ARGS:
+    python3 bench/peer/peer_bench.py {{ARGS}}
