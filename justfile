@@ -166,6 +166,7 @@ exercise-rr-min-depth:
         args+=(--variant "russian-roulette --rr throughput --rr-min-depth $n")
     done
     cargo run --release -q -- bench --scene cornell --width 128 --height 128 --time 2 --reference-spp 2048 "${args[@]}" --json out/exercises/rr-min-depth.json
+
 # Peer benchmark against Mitsuba 3 on cornell at equal time: seconds, MSE, efficiency table (installs Mitsuba into target/peer-venv; see bench/peer/README.md).  (python3 bench/peer/peer_bench.py)
 peer-bench *ARGS:
     python3 bench/peer/peer_bench.py {{ARGS}}
