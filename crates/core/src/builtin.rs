@@ -393,6 +393,7 @@ pub fn whitted() -> Scene {
         height: 240,
         spp: 16,
         max_depth: Some(10),
+        ..RenderDefaults::default()
     });
     whitted_stage(&mut b);
     let glass = b.material(Material::Dielectric { eta: 1.5 });

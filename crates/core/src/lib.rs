@@ -21,6 +21,7 @@ pub mod color;
 pub mod distribution;
 pub mod estimate;
 pub mod film;
+pub mod filter;
 pub mod frame;
 pub mod image_io;
 pub mod integrator;

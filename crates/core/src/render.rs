@@ -11,6 +11,7 @@
 use crate::camera::Camera;
 use crate::color::Rgb;
 use crate::film::{Film, PixelStats};
+use crate::filter::Filter;
 use crate::integrator::Integrator;
 use crate::ray::Ray;
 use crate::sampler::Sampler;
@@ -111,6 +112,7 @@ pub struct PassStats {
 pub struct Renderer {
     settings: RenderSettings,
     camera: Camera,
+    filter: Filter,
     tiles: Vec<(u32, u32)>,
     pool: rayon::ThreadPool,
 }
@@ -128,6 +130,7 @@ impl Renderer {
         Renderer {
             settings: *settings,
             camera: Camera::new(&scene.camera, s.width, s.height),
+            filter: scene.filter,
             tiles,
             pool: rayon::ThreadPoolBuilder::new()
                 .num_threads(s.threads)
@@ -180,7 +183,8 @@ impl Renderer {
                             let mut px = film_ref.pixels[pixel_index as usize];
                             for i in samples.clone() {
                                 let mut sampler = Sampler::new(s.seed, pixel_index, i as u64);
-                                let film_pos = Vec2::new(x as f32, y as f32) + sampler.next_2d();
+                                let film_pos = Vec2::new(x as f32, y as f32)
+                                    + self.filter.sample(sampler.next_2d());
                                 let ray = self.camera.ray(film_pos, sampler.next_2d());
                                 let l = li(&mut state, &ray, &mut sampler);
                                 if l.is_finite() {

@@ -5,6 +5,7 @@ use crate::aabb::Aabb;
 use crate::bvh::Bvh;
 use crate::camera::CameraDesc;
 use crate::color::Rgb;
+use crate::filter::Filter;
 use crate::light::{Environment, Light};
 use crate::material::Material;
 use crate::mesh::TriangleMesh;
@@ -35,6 +36,7 @@ pub struct SceneBuilder {
     point_lights: Vec<Light>,
     environment: Option<Environment>,
     camera: CameraDesc,
+    filter: Filter,
     defaults: RenderDefaults,
 }
 
@@ -50,6 +52,7 @@ impl SceneBuilder {
             point_lights: Vec::new(),
             environment: None,
             camera,
+            filter: Filter::Box,
             defaults: RenderDefaults::default(),
         }
     }
@@ -57,6 +60,12 @@ impl SceneBuilder {
     /// Sets the suggested render settings.
     pub fn defaults(&mut self, defaults: RenderDefaults) -> &mut Self {
         self.defaults = defaults;
+        self
+    }
+
+    /// Sets the pixel reconstruction filter (the box filter unless set).
+    pub fn filter(&mut self, filter: Filter) -> &mut Self {
+        self.filter = filter;
         self
     }
 
@@ -172,6 +181,7 @@ impl SceneBuilder {
             lights,
             environment,
             camera: self.camera,
+            filter: self.filter,
             defaults: self.defaults,
             features,
             bvh,

@@ -9,8 +9,10 @@ use crate::aabb::Aabb;
 use crate::bvh::Bvh;
 use crate::camera::CameraDesc;
 use crate::color::Rgb;
+use crate::filter::Filter;
 use crate::light::{Environment, Light, LightPoint};
 use crate::material::{Bsdf, Material};
+use crate::params::depth_name;
 use crate::ray::{Ray, offset_origin};
 use crate::shape::{self, Shape};
 use crate::stats;
@@ -118,9 +120,12 @@ pub struct RenderDefaults {
     pub height: u32,
     /// Samples per pixel.
     pub spp: u32,
-    /// Maximum path depth (bounces), if the scene asks for one; otherwise each stage's
-    /// default applies.
+    /// Maximum path depth (bounces, [`UNLIMITED`](crate::params::UNLIMITED) for no cap), if the scene asks for one;
+    /// otherwise each stage's default applies.
     pub max_depth: Option<u32>,
+    /// The depth (bounces) from which Russian roulette may end paths, if the scene asks
+    /// (Mitsuba's `rr_depth`); suggested to stages as their `rr-min-depth`.
+    pub rr_min_depth: Option<u32>,
 }
 
 impl Default for RenderDefaults {
@@ -131,18 +136,19 @@ impl Default for RenderDefaults {
             height: 256,
             spp: 64,
             max_depth: None,
+            rr_min_depth: None,
         }
     }
 }
 
 impl RenderDefaults {
     /// The stage parameters the scene suggests values for (name, value), for
-    /// [`Params::parse`](crate::params::Params::parse).
+    /// [`Params::parse`](crate::params::Params::parse): `max-depth` (a number of bounces or
+    /// `unlimited`) and `rr-min-depth`. A stage without such a parameter ignores it.
     pub fn suggestions(&self) -> Vec<(&'static str, String)> {
-        self.max_depth
-            .map(|d| ("max-depth", d.to_string()))
-            .into_iter()
-            .collect()
+        let max_depth = self.max_depth.map(|d| ("max-depth", depth_name(d)));
+        let rr = self.rr_min_depth.map(|d| ("rr-min-depth", d.to_string()));
+        max_depth.into_iter().chain(rr).collect()
     }
 }
 
@@ -163,6 +169,8 @@ pub struct Scene {
     pub environment: Option<usize>,
     /// Camera.
     pub camera: CameraDesc,
+    /// The pixel reconstruction filter the film positions are drawn from.
+    pub filter: Filter,
     /// Suggested render settings.
     pub defaults: RenderDefaults,
     /// Summary of contents.
@@ -286,5 +294,30 @@ impl Scene {
     /// Number of BVH nodes (for statistics).
     pub fn bvh_nodes(&self) -> usize {
         self.bvh.node_count()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::RenderDefaults;
+    use crate::params::UNLIMITED;
+
+    /// An unlimited depth is suggested as `unlimited` (the number would be refused), and a
+    /// Russian-roulette depth as `rr-min-depth`.
+    #[test]
+    fn suggestions_name_depths_as_stages_take_them() {
+        let d = RenderDefaults {
+            max_depth: Some(UNLIMITED),
+            rr_min_depth: Some(4),
+            ..RenderDefaults::default()
+        };
+        assert_eq!(
+            d.suggestions(),
+            [
+                ("max-depth", "unlimited".to_string()),
+                ("rr-min-depth", "4".to_string())
+            ]
+        );
+        assert!(RenderDefaults::default().suggestions().is_empty());
     }
 }
