@@ -152,3 +152,18 @@ fn mirror_and_glass_spheres_in_a_furnace_show_the_environment() {
         check_mean(t, &glass, (4, 4, 1250, 4), 1.0, what);
     });
 }
+
+/// `envmap-floor`: a diffuse floor under an environment map reflects `albedo E / pi` with
+/// the irradiance of the map's upper half, summed texel by texel; nothing else reflects, so
+/// every depth gives it. Direct-lighting stages find the map by environment importance
+/// sampling (or MIS), path tracers by their light samples and BSDF rays: 16 384 samples per
+/// technique.
+#[test]
+fn envmap_floor_reflects_the_upper_hemisphere() {
+    let scene = known::envmap_floor();
+    let expected = known::envmap_floor_answer();
+    let all = [Transport::Direct, Transport::Specular, Transport::Full];
+    for_every_technique(&scene, 2, &all, |what, t| {
+        check_mean(t, &scene, (8, 8, 256, 5), expected, what);
+    });
+}

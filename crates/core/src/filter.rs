@@ -83,7 +83,8 @@ impl Filter {
             Filter::Gaussian { stddev } => {
                 let s = f64::from(stddev);
                 let floor = (-f64::from(self.radius()).powi(2) / (2.0 * s * s)).exp();
-                s * (std::f64::consts::PI / 2.0).sqrt() * libm::erf(y / (s * std::f64::consts::SQRT_2))
+                s * (std::f64::consts::PI / 2.0).sqrt()
+                    * libm::erf(y / (s * std::f64::consts::SQRT_2))
                     - floor * y
             }
         }
@@ -123,7 +124,11 @@ impl Filter {
                 lo = y;
             }
             let slope = self.eval(y);
-            y = if slope > 0.0 { y - err / slope } else { 0.5 * (lo + hi) };
+            y = if slope > 0.0 {
+                y - err / slope
+            } else {
+                0.5 * (lo + hi)
+            };
         }
         y.clamp(0.0, r)
     }

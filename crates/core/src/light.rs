@@ -1,6 +1,7 @@
 //! Emitters: area lights, point lights and environments.
 
 use crate::color::Rgb;
+use crate::envmap::EnvironmentMap;
 use crate::sampling;
 use crate::sky::Sky;
 use glam::{Vec2, Vec3};
@@ -16,6 +17,8 @@ pub enum Environment {
     },
     /// The procedural sky with a sun (boxed: the tabulated map is large).
     Sky(Box<Sky>),
+    /// A radiance image around the scene.
+    Map(Box<EnvironmentMap>),
 }
 
 impl Environment {
@@ -24,6 +27,7 @@ impl Environment {
         match self {
             Environment::Constant { le } => *le,
             Environment::Sky(sky) => sky.le(w),
+            Environment::Map(map) => map.le(w),
         }
     }
 
@@ -35,6 +39,7 @@ impl Environment {
                 sampling::square_to_uniform_sphere_pdf(),
             )),
             Environment::Sky(sky) => sky.sample(u),
+            Environment::Map(map) => map.sample(u),
         }
     }
 
@@ -43,6 +48,7 @@ impl Environment {
         match self {
             Environment::Constant { .. } => sampling::square_to_uniform_sphere_pdf(),
             Environment::Sky(sky) => sky.pdf(w),
+            Environment::Map(map) => map.pdf(w),
         }
     }
 
@@ -51,6 +57,7 @@ impl Environment {
         match self {
             Environment::Constant { le } => *le,
             Environment::Sky(sky) => sky.average(),
+            Environment::Map(map) => map.average(),
         }
     }
 }

@@ -1,10 +1,9 @@
 //! A procedural sky with a sun: a peaked environment, tabulated as a latitude-longitude
-//! image and importance sampled with a piecewise-constant 2D distribution.
+//! table ([`LatLong`]) and importance sampled by it.
 
 use crate::color::Rgb;
-use crate::distribution::Distribution2D;
+use crate::latlong::{LatLong, uv_to_direction};
 use glam::{Vec2, Vec3};
-use std::f32::consts::PI;
 
 /// Parameters of the procedural sky (world up is `+y`).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -45,9 +44,7 @@ const MAP_WIDTH: usize = 1024;
 pub struct Sky {
     /// The parameters it was made from.
     pub params: SkyParams,
-    texels: Vec<Rgb>,
-    distribution: Distribution2D,
-    average: Rgb,
+    table: LatLong,
 }
 
 impl Sky {
@@ -55,9 +52,6 @@ impl Sky {
     pub fn new(params: SkyParams) -> Self {
         let (w, h) = (MAP_WIDTH, MAP_WIDTH / 2);
         let mut texels = Vec::with_capacity(w * h);
-        let mut weights = Vec::with_capacity(w * h);
-        let mut total = Rgb::BLACK;
-        let mut solid_angle = 0.0f32;
         for j in 0..h {
             for i in 0..w {
                 let mut c = Rgb::BLACK;
@@ -65,71 +59,35 @@ impl Sky {
                     let uv = Vec2::new((i as f32 + sx) / w as f32, (j as f32 + sy) / h as f32);
                     c += procedural(&params, uv_to_direction(uv)) * 0.25;
                 }
-                let sin_theta = (PI * (j as f32 + 0.5) / h as f32).sin();
                 texels.push(c);
-                weights.push(c.average() * sin_theta);
-                total += c * sin_theta;
-                solid_angle += sin_theta;
             }
         }
         Sky {
             params,
-            distribution: Distribution2D::new(&weights, w),
-            average: total / solid_angle,
-            texels,
+            table: LatLong::new(w, texels),
         }
     }
 
     /// Radiance arriving from direction `w` (unit, pointing away from the scene).
     pub fn le(&self, w: Vec3) -> Rgb {
-        let uv = direction_to_uv(w);
-        let (wd, h) = (MAP_WIDTH, MAP_WIDTH / 2);
-        let i = ((uv.x * wd as f32) as usize).min(wd - 1);
-        let j = ((uv.y * h as f32) as usize).min(h - 1);
-        self.texels[j * wd + i]
+        self.table.le(w)
     }
 
     /// The mean radiance over the sphere of directions.
     pub fn average(&self) -> Rgb {
-        self.average
+        self.table.average()
     }
 
     /// Samples a direction proportionally to radiance (averaged over channels); returns it
     /// with its density in solid angle.
     pub fn sample(&self, u: Vec2) -> Option<(Vec3, f32)> {
-        let (uv, pdf_uv) = self.distribution.sample(u);
-        let sin_theta = (PI * uv.y).sin();
-        if pdf_uv <= 0.0 || sin_theta <= 0.0 {
-            return None;
-        }
-        Some((uv_to_direction(uv), pdf_uv / (2.0 * PI * PI * sin_theta)))
+        self.table.sample(u)
     }
 
     /// Density in solid angle of [`Sky::sample`] returning `w`.
     pub fn pdf(&self, w: Vec3) -> f32 {
-        let uv = direction_to_uv(w);
-        let sin_theta = (PI * uv.y).sin();
-        if sin_theta <= 0.0 {
-            return 0.0;
-        }
-        self.distribution.pdf(uv) / (2.0 * PI * PI * sin_theta)
+        self.table.pdf(w)
     }
-}
-
-/// Latitude-longitude parameterisation: `u = phi / 2pi` around `+y`, `v = theta / pi` from `+y`.
-fn uv_to_direction(uv: Vec2) -> Vec3 {
-    let phi = 2.0 * PI * uv.x;
-    let theta = PI * uv.y;
-    let s = theta.sin();
-    Vec3::new(s * phi.cos(), theta.cos(), s * phi.sin())
-}
-
-fn direction_to_uv(w: Vec3) -> Vec2 {
-    // atan2 rather than acos(w.y): acos loses theta near the poles, where w.y rounds to 1.
-    let theta = w.x.hypot(w.z).atan2(w.y);
-    let phi = w.z.atan2(w.x);
-    let phi = if phi < 0.0 { phi + 2.0 * PI } else { phi };
-    Vec2::new(phi / (2.0 * PI), theta / PI)
 }
 
 /// The analytic sky: a zenith-to-horizon gradient, a dark ground, and the sun disk.
@@ -151,15 +109,6 @@ fn procedural(p: &SkyParams, w: Vec3) -> Rgb {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn uv_round_trip() {
-        for k in 1..100 {
-            let uv = Vec2::new((k as f32 * 0.618) % 1.0, (k as f32 * 0.0099) % 1.0);
-            let back = direction_to_uv(uv_to_direction(uv));
-            assert!((back - uv).abs().max_element() < 1e-4, "{uv} {back}");
-        }
-    }
 
     /// Within the texel row at the zenith the density in solid angle is `c / sin(theta)`;
     /// `theta` must survive `w.y` rounding to 1 (it did not with `acos(w.y)`).

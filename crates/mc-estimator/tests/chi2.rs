@@ -5,10 +5,10 @@
 //! Each test draws `N = 10^6` samples from one routine (one seeded stream,
 //! `Sampler::new(seed, 0, 0)`, the seed a hash of the test's name), histograms them over a
 //! chart of the routine's domain and compares the counts with the routine's own density
-//! integrated over each cell (see `pt_testkit::chi2`). The suite holds `m = 27` chi-square tests
+//! integrated over each cell (see `pt_testkit::chi2`). The suite holds `m = 28` chi-square tests
 //! ([`M`], checked against the suite by `documented_m_matches_the_suite`); with the
 //! family-wise level `alpha = 0.01` and Šidák's correction each test rejects when
-//! `p < alpha_i = 1 - (1 - alpha)^(1/m) ≈ 3.72e-4`. All tests are deterministic: a
+//! `p < alpha_i = 1 - (1 - alpha)^(1/m) ≈ 3.59e-4`. All tests are deterministic: a
 //! correct routine passes every run; under the null hypothesis the chance that any test of a
 //! fresh seed fails is 1%.
 //!
@@ -31,7 +31,10 @@
 //! the time; it passes too), and `PT_CHI2_SEED=<any text>` on other streams.
 
 use pt_core::camera::CameraDesc;
+use pt_core::envmap::EnvironmentMap;
+use pt_core::glam::Mat3;
 use pt_core::glam::{Vec2, Vec3};
+use pt_core::image_io::RgbImage;
 use pt_core::light::{Environment, Light, LightSampling, LightSelect};
 use pt_core::light_sampler::LightSampler;
 use pt_core::material::{Bsdf, Material, Texture};
@@ -57,7 +60,7 @@ use std::f64::consts::PI;
 const ALPHA: f64 = 0.01;
 
 /// Number of chi-square tests in the suite (`m` of the Šidák correction).
-const M: usize = 27;
+const M: usize = 28;
 
 /// Samples per chi-square test.
 const N: usize = 1_000_000;
@@ -136,8 +139,8 @@ macro_rules! chi2_suite {
         $(
             $(#[$attr])*
             ///
-            /// Significance: rejects when `p < alpha_i = 1 - 0.99^(1/27) ≈ 3.72e-4` (Šidák over
-            /// the suite's 27 chi-square tests, family-wise `alpha = 0.01`), `N = 10^6`.
+            /// Significance: rejects when `p < alpha_i = 1 - 0.99^(1/28) ≈ 3.59e-4` (Šidák over
+            /// the suite's 28 chi-square tests, family-wise `alpha = 0.01`), `N = 10^6`.
             #[test]
             fn $name() {
                 let chi2: Chi2 = $body;
@@ -667,6 +670,34 @@ chi2_suite! {
         finish(r, Mass::One)
     }
 
+    /// `EnvironmentMap::sample` against `EnvironmentMap::pdf` for a 256 x 128 map with a
+    /// bright spot, a gradient and a black band, turned about an oblique axis, on the map's
+    /// own lat-long chart (its frame from `EnvironmentMap::frame`), 64 x 128 cells of 2 x 2
+    /// texels each, integrated exactly by the midpoint rule.
+    fn environment_map() {
+        let name = "EnvironmentMap::sample";
+        let (w, h) = (256usize, 128usize);
+        let data = (0..w * h)
+            .flat_map(|k| {
+                let (x, y) = ((k % w) as f32 / w as f32, (k / w) as f32 / h as f32);
+                let spot = if (x - 0.3).abs() < 0.02 && (y - 0.35).abs() < 0.03 { 500.0 } else { 0.0 };
+                let band = if (0.6..0.7).contains(&y) { 0.0 } else { 1.0 };
+                [band * (0.2 + x) + spot, band * (1.0 - y), 0.5 * band + spot]
+            })
+            .collect();
+        let image = RgbImage { width: w as u32, height: h as u32, data };
+        let rotation = Mat3::from_axis_angle(Vec3::new(0.3, 1.0, -0.4).normalize(), 0.9);
+        let map = EnvironmentMap::new(&image, 2.0, rotation).expect("a valid map");
+        let (s, t, n) = map.frame();
+        let chart = SphereChart::with_frame(s, t, n, Radial::Theta { max: PI });
+        let mut st = setup(name, (64, 128));
+        st.rule = Rule::Midpoint(2);
+        let r = chi2_2d(name, &chart, st,
+            |s| map.sample(s.next_2d()).map(|(w, pdf)| Drawn::with_pdf(w, pdf)),
+            |w| map.pdf(w));
+        finish(r, Mass::One)
+    }
+
     /// `LightSampler` by power against its pmf.
     fn select_light_power() {
         selection_case("select_light(Power)", LightSelect::Power)
@@ -704,7 +735,7 @@ fn documented_m_matches_the_suite() {
         "update M (and the module docs) to the suite size"
     );
     let alpha = alpha_i();
-    assert!((alpha - 3.72e-4).abs() < 1e-6, "alpha_i = {alpha}");
+    assert!((alpha - 3.59e-4).abs() < 1e-6, "alpha_i = {alpha}");
 }
 
 /// The GGX distributions are normalised: `integral D(wm) cos(theta_m) = 1` and

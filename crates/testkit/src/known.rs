@@ -3,8 +3,14 @@
 
 use pt_core::builtin::{self, PLANE_LIGHT_ALBEDO, plane_light_irradiance};
 use pt_core::camera::CameraDesc;
+use pt_core::envmap::EnvironmentMap;
+use pt_core::glam::Mat3;
 use pt_core::glam::Vec3;
+use pt_core::image_io::RgbImage;
+use pt_core::light::Environment;
 use pt_core::material::Material;
+use pt_core::scene::SceneBuilder;
+use pt_core::shape::Shape;
 use pt_core::{Rgb, Scene};
 
 /// `scene` seen through a 2-degree camera at `(0, 0, 4)` aimed at the origin: every pixel
@@ -84,6 +90,84 @@ pub fn closed_furnace_answer(a: f64, d: u32) -> f64 {
     } else {
         (1.0 - a.powf(f64::from(d) + 1.0)) / (1.0 - a)
     }
+}
+
+/// Width and height of [`envmap_floor`]'s environment map.
+const ENVMAP_SIZE: (usize, usize) = (32, 16);
+
+/// The radiance of [`envmap_floor`]'s map at pixel `(x, y)`: a gradient, a bright patch above
+/// the horizon and a dark band, different in each channel.
+fn envmap_pixel(x: usize, y: usize) -> [f32; 3] {
+    let (u, v) = (x as f32 / 32.0, y as f32 / 16.0);
+    let patch = if (10..13).contains(&x) && (3..5).contains(&y) {
+        40.0
+    } else {
+        0.0
+    };
+    [
+        0.2 + u + patch,
+        1.0 - v,
+        if y == 6 { 0.0 } else { 0.5 + patch },
+    ]
+}
+
+/// Albedo of [`envmap_floor`]'s floor.
+pub const ENVMAP_FLOOR_ALBEDO: f64 = 0.7;
+
+/// A large one-sided diffuse floor (albedo [`ENVMAP_FLOOR_ALBEDO`]) under a 32 x 16
+/// environment map, seen straight down through a narrow camera: every point of the floor
+/// sees the map's whole upper half and nothing else, so every pixel is
+/// [`envmap_floor_answer`] at any depth of at least one bounce.
+pub fn envmap_floor() -> Scene {
+    let (w, h) = ENVMAP_SIZE;
+    let image = RgbImage {
+        width: w as u32,
+        height: h as u32,
+        data: (0..w * h)
+            .flat_map(|k| envmap_pixel(k % w, k / w))
+            .collect(),
+    };
+    let map = EnvironmentMap::new(&image, 1.0, Mat3::IDENTITY).expect("a valid map");
+    let camera = CameraDesc {
+        from: Vec3::new(0.0, 1.0, 0.0),
+        to: Vec3::ZERO,
+        up: Vec3::Z,
+        fov_deg: 2.0,
+        lens_radius: 0.0,
+        focus_distance: 1.0,
+    };
+    let mut b = SceneBuilder::new("envmap-floor", camera);
+    let floor = b.material(Material::diffuse(Rgb::splat(ENVMAP_FLOOR_ALBEDO as f32)));
+    b.shape(
+        Shape::Parallelogram {
+            p0: Vec3::new(-50.0, 0.0, -50.0),
+            e1: Vec3::new(0.0, 0.0, 100.0),
+            e2: Vec3::new(100.0, 0.0, 0.0),
+        },
+        floor,
+        None,
+    );
+    b.environment(Environment::Map(Box::new(map)));
+    b.build()
+}
+
+/// The mean over channels of the radiance [`envmap_floor`]'s floor reflects:
+/// `albedo E / pi` with the irradiance `E = sum L cos(theta) d omega` over the map's upper
+/// half, exact texel by texel (each texel row spans `theta0..theta1` and `dphi = 2 pi / w`:
+/// `integral cos sin dtheta dphi = dphi (sin^2 theta1 - sin^2 theta0) / 2`).
+pub fn envmap_floor_answer() -> f64 {
+    let (w, h) = ENVMAP_SIZE;
+    let dphi = 2.0 * std::f64::consts::PI / w as f64;
+    let mut e = 0.0;
+    for y in 0..h / 2 {
+        let theta = |j: usize| std::f64::consts::PI * j as f64 / h as f64;
+        let weight = dphi * (theta(y + 1).sin().powi(2) - theta(y).sin().powi(2)) / 2.0;
+        for x in 0..w {
+            let c = envmap_pixel(x, y);
+            e += weight * c.iter().map(|&v| f64::from(v)).sum::<f64>() / 3.0;
+        }
+    }
+    ENVMAP_FLOOR_ALBEDO * e / std::f64::consts::PI
 }
 
 #[cfg(test)]

@@ -1,15 +1,19 @@
 //! Lights: the `[[lights]]` tables, at most one of them an environment.
 
 use super::error::{Check, fail};
+use super::shapes::RotateDef;
 use super::values::{
-    Kind, PresentKey, Triple, direction, only_own_keys, positive, present, radiance, required,
-    vector,
+    Kind, PresentKey, Triple, direction, non_negative, only_own_keys, positive, present, radiance,
+    required, vector,
 };
 use crate::color::Rgb;
+use crate::envmap::EnvironmentMap;
 use crate::light::Environment;
 use crate::scene::SceneBuilder;
 use crate::sky::{Sky, SkyParams};
+use glam::Mat3;
 use serde::Deserialize;
+use std::path::Path;
 use toml::Spanned;
 
 /// A light's `type`.
@@ -19,6 +23,7 @@ enum LightKind {
     Point,
     Constant,
     Sky,
+    Envmap,
 }
 
 impl Kind for LightKind {
@@ -27,6 +32,7 @@ impl Kind for LightKind {
             LightKind::Point => "a point light",
             LightKind::Constant => "a constant environment",
             LightKind::Sky => "a sky",
+            LightKind::Envmap => "an environment map",
         }
     }
 
@@ -42,6 +48,7 @@ impl Kind for LightKind {
                 "horizon",
                 "ground",
             ],
+            LightKind::Envmap => &["file", "scale", "rotate"],
         }
     }
 }
@@ -61,11 +68,14 @@ pub(super) struct LightDef {
     zenith: Option<Spanned<Triple>>,
     horizon: Option<Spanned<Triple>>,
     ground: Option<Spanned<Triple>>,
+    file: Option<Spanned<String>>,
+    scale: Option<Spanned<f32>>,
+    rotate: Option<RotateDef>,
 }
 
 impl LightDef {
     /// The type-specific keys present.
-    fn present_keys(&self) -> [PresentKey; 9] {
+    fn present_keys(&self) -> [PresentKey; 12] {
         [
             present("position", &self.position),
             present("intensity", &self.intensity),
@@ -76,12 +86,16 @@ impl LightDef {
             present("zenith", &self.zenith),
             present("horizon", &self.horizon),
             present("ground", &self.ground),
+            present("file", &self.file),
+            present("scale", &self.scale),
+            self.rotate.as_ref().map(|r| ("rotate", r.axis.span())),
         ]
     }
 }
 
-/// Checks the lights and adds them to the builder.
-pub(super) fn add_lights(b: &mut SceneBuilder, defs: &[LightDef]) -> Check<()> {
+/// Checks the lights and adds them to the builder; environment map files are found relative
+/// to `base_dir`.
+pub(super) fn add_lights(b: &mut SceneBuilder, defs: &[LightDef], base_dir: &Path) -> Check<()> {
     let mut has_environment = false;
     for def in defs {
         let kind = &def.kind;
@@ -95,10 +109,10 @@ pub(super) fn add_lights(b: &mut SceneBuilder, defs: &[LightDef]) -> Check<()> {
                     radiance(intensity, "intensity")?,
                 );
             }
-            LightKind::Constant | LightKind::Sky if has_environment => {
+            LightKind::Constant | LightKind::Sky | LightKind::Envmap if has_environment => {
                 return fail(
                     kind,
-                    "a second environment: a scene has at most one `constant` or `sky` light",
+                    "a second environment: a scene has at most one `constant`, `sky` or `envmap` light",
                 );
             }
             LightKind::Constant => {
@@ -108,6 +122,10 @@ pub(super) fn add_lights(b: &mut SceneBuilder, defs: &[LightDef]) -> Check<()> {
             }
             LightKind::Sky => {
                 b.environment(Environment::Sky(Box::new(Sky::new(sky_params(def)?))));
+                has_environment = true;
+            }
+            LightKind::Envmap => {
+                b.environment(Environment::Map(Box::new(environment_map(def, base_dir)?)));
                 has_environment = true;
             }
         }
@@ -143,4 +161,19 @@ fn sky_params(def: &LightDef) -> Check<SkyParams> {
         horizon: color(&def.horizon, "horizon", d.horizon)?,
         ground: color(&def.ground, "ground", d.ground)?,
     })
+}
+
+/// Loads and places an environment map.
+fn environment_map(def: &LightDef, base_dir: &Path) -> Check<EnvironmentMap> {
+    let file = required(&def.file, "file", &def.kind)?;
+    let scale = match &def.scale {
+        Some(v) => non_negative(v, "scale")?,
+        None => 1.0,
+    };
+    let rotation = match &def.rotate {
+        Some(r) => Mat3::from(r.affine()?.matrix3),
+        None => Mat3::IDENTITY,
+    };
+    EnvironmentMap::load(&base_dir.join(file.get_ref()), scale, rotation)
+        .or_else(|e| fail(file, e.to_string()))
 }

@@ -76,8 +76,9 @@
 //! | `"point"` | `position`, `intensity = [r, g, b]` (non-negative) |
 //! | `"constant"` | an environment of `radiance = [r, g, b]` (non-negative) from every direction |
 //! | `"sky"` | the procedural [`Sky`]: optional `sun_direction`, `sun_radius_deg` (in `(0, 90]`), `sun_radiance`, `zenith`, `horizon`, `ground`, defaults from [`SkyParams::default`] |
+//! | `"envmap"` | an [`EnvironmentMap`]: `file` (a latitude-longitude `.exr`, `.hdr`, `.pfm` or `.png` image, relative to the scene file's directory, in Mitsuba's `envmap` orientation), optional `scale` (radiance factor, non-negative, default 1) and `rotate = { axis = [x, y, z], degrees = d }` |
 //!
-//! A scene has at most one environment (`constant` or `sky`).
+//! A scene has at most one environment (`constant`, `sky` or `envmap`).
 //!
 //! # Example
 //!
@@ -121,6 +122,7 @@ use std::path::Path;
 // Named only in the module docs above.
 #[cfg(doc)]
 use crate::{
+    envmap::EnvironmentMap,
     material::Material,
     scene::RenderDefaults,
     sky::{Sky, SkyParams},
@@ -189,6 +191,6 @@ fn build(def: &SceneDef, name: &str, base_dir: &Path) -> Check<Scene> {
     for shape in &def.shapes {
         add_shape(&mut b, shape, &materials, base_dir)?;
     }
-    add_lights(&mut b, &def.lights)?;
+    add_lights(&mut b, &def.lights, base_dir)?;
     Ok(b.build())
 }

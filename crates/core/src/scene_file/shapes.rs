@@ -105,9 +105,19 @@ struct TransformDef {
 /// `rotate = { axis = [x, y, z], degrees = d }`.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct RotateDef {
-    axis: Spanned<Triple>,
+pub(super) struct RotateDef {
+    pub(super) axis: Spanned<Triple>,
     degrees: Spanned<f32>,
+}
+
+impl RotateDef {
+    /// The rotation it describes.
+    pub(super) fn affine(&self) -> Check<Affine3A> {
+        Ok(Affine3A::from_axis_angle(
+            direction(&self.axis, "axis")?,
+            number(&self.degrees, "degrees")?.to_radians(),
+        ))
+    }
 }
 
 /// A checked transform, with the text to blame if it cannot be applied to a shape: its
@@ -148,10 +158,7 @@ fn rotation(def: &TransformDef) -> Check<Affine3A> {
         (Some(y), None) => Ok(Affine3A::from_rotation_y(
             number(y, "rotate_y")?.to_radians(),
         )),
-        (None, Some(r)) => Ok(Affine3A::from_axis_angle(
-            direction(&r.axis, "axis")?,
-            number(&r.degrees, "degrees")?.to_radians(),
-        )),
+        (None, Some(r)) => r.affine(),
         (None, None) => Ok(Affine3A::IDENTITY),
     }
 }

@@ -223,3 +223,45 @@ proptest! {
         let _ = parse_scene(&source, "n.toml", scenes_dir());
     }
 }
+
+/// `type = "envmap"` reads an EXR or Radiance HDR file beside the scene, scales and rotates
+/// it; a missing file is an error at `file`.
+#[test]
+fn envmap_lights_load_exr_and_hdr() {
+    use crate::image_io::RgbImage;
+    let dir = tempfile::tempdir().unwrap();
+    // 4 x 2: the top row bright, the bottom dark.
+    let data: Vec<f32> = (0..8)
+        .flat_map(|k| [if k < 4 { 2.0 } else { 0.5 }; 3])
+        .collect();
+    RgbImage {
+        width: 4,
+        height: 2,
+        data: data.clone(),
+    }
+    .write(&dir.path().join("sky.exr"), 0.0)
+    .unwrap();
+    let hdr = image::Rgb32FImage::from_raw(4, 2, data).unwrap();
+    hdr.save(dir.path().join("sky.hdr")).unwrap();
+    for file in ["sky.exr", "sky.hdr"] {
+        let source = format!(
+            "[camera]\nfrom = [0, 0, 5]\nto = [0, 0, 0]\nfov = 40\n\
+             [[lights]]\ntype = \"envmap\"\nfile = \"{file}\"\nscale = 3\n\
+             rotate = {{ axis = [1, 0, 0], degrees = 180 }}\n"
+        );
+        let s = parse_scene(&source, "env.toml", dir.path()).unwrap();
+        let env = s.environment().expect("an environment");
+        assert!(matches!(env, Environment::Map(_)));
+        // Turned upside down: the bright half is below.
+        assert!((env.le(Vec3::NEG_Y).0.x - 6.0).abs() < 1e-2, "{file}");
+        assert!((env.le(Vec3::Y).0.x - 1.5).abs() < 1e-2, "{file}");
+    }
+    let missing = "[camera]\nfrom = [0, 0, 5]\nto = [0, 0, 0]\nfov = 40\n\
+                   [[lights]]\ntype = \"envmap\"\nfile = \"none.exr\"\n";
+    let e = parse_scene(missing, "env.toml", dir.path()).err().unwrap();
+    assert!(
+        e.to_string()
+            .starts_with("env.toml:7:8: cannot read environment map"),
+        "{e}"
+    );
+}
