@@ -35,6 +35,7 @@ pub mod metrics;
 pub mod microfacet;
 pub mod optics;
 pub mod params;
+pub mod ply;
 pub mod ray;
 pub mod render;
 pub mod sampler;

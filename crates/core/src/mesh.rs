@@ -1,5 +1,6 @@
-//! Triangle meshes (Wavefront OBJ or generated), boxes, and transforms of shapes.
+//! Triangle meshes (Wavefront OBJ, PLY or generated), boxes, and transforms of shapes.
 
+use crate::ply::{PlyError, load_ply};
 use crate::shape::Shape;
 use glam::{Affine3A, Mat3, Vec3};
 use std::f32::consts::PI;
@@ -33,9 +34,24 @@ pub enum MeshError {
         /// The file.
         path: String,
     },
+    /// A PLY file could not be used.
+    #[error(transparent)]
+    Ply(#[from] PlyError),
 }
 
 impl TriangleMesh {
+    /// Loads a mesh file: PLY if its name ends in `.ply`, else Wavefront OBJ.
+    pub fn load(path: &Path) -> Result<Self, MeshError> {
+        if path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("ply"))
+        {
+            Ok(load_ply(path)?)
+        } else {
+            Self::load_obj(path)
+        }
+    }
+
     /// Loads every model of an OBJ file into one mesh (faces are triangulated).
     pub fn load_obj(path: &Path) -> Result<Self, MeshError> {
         let opts = tobj::LoadOptions {
@@ -117,6 +133,41 @@ impl TriangleMesh {
             }
         }
         mesh
+    }
+
+    /// The mesh with smooth vertex normals if it has none, as Mitsuba computes them: at each
+    /// vertex, the mean of its triangles' normals weighted by the triangle's angle there.
+    /// Vertices of degenerate triangles only may keep a zero normal (shading then falls back
+    /// to the geometric normal).
+    pub fn with_vertex_normals(mut self) -> Self {
+        if !self.normals.is_empty() {
+            return self;
+        }
+        let mut normals = vec![Vec3::ZERO; self.positions.len()];
+        for &[a, b, c] in &self.indices {
+            let p = [a, b, c].map(|i| self.positions[i as usize]);
+            let n = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
+            for k in 0..3 {
+                let (e1, e2) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
+                let angle = e1.angle_between(e2);
+                if angle.is_finite() {
+                    normals[[a, b, c][k] as usize] += n * angle;
+                }
+            }
+        }
+        self.normals = normals.into_iter().map(Vec3::normalize_or_zero).collect();
+        self
+    }
+
+    /// The mesh with its front side turned: windings reversed, normals negated.
+    pub fn flipped(mut self) -> Self {
+        for t in &mut self.indices {
+            t.swap(1, 2);
+        }
+        for n in &mut self.normals {
+            *n = -*n;
+        }
+        self
     }
 
     /// The mesh with `t` applied to positions (and its inverse transpose to normals).
@@ -246,6 +297,35 @@ mod tests {
                 assert!(e1.cross(e2).normalize().dot(c) > 0.99);
             }
         }
+    }
+
+    /// A square of two triangles folded along its diagonal gets, at the fold, the
+    /// angle-weighted mean of both faces' normals; flipping negates them and the windings.
+    #[test]
+    fn vertex_normals_weigh_faces_by_angle() {
+        let mesh = TriangleMesh {
+            positions: vec![
+                Vec3::ZERO,
+                Vec3::X,
+                Vec3::new(1.0, 1.0, 0.0),
+                Vec3::new(0.0, 1.0, 1.0),
+            ],
+            normals: Vec::new(),
+            indices: vec![[0, 1, 2], [0, 2, 3]],
+        }
+        .with_vertex_normals();
+        assert_eq!(mesh.normals[1], Vec3::Z);
+        let n3 = Vec3::new(1.0, -1.0, 1.0).normalize();
+        assert!(
+            (mesh.normals[3] - n3).length() < 1e-6,
+            "{}",
+            mesh.normals[3]
+        );
+        // At vertex 0 both faces meet at 45 and 60 degrees (approximately): a mix of both.
+        assert!(mesh.normals[0].z > n3.z && mesh.normals[0].x > 0.0);
+        let flipped = mesh.clone().flipped();
+        assert_eq!(flipped.indices, [[0, 2, 1], [0, 3, 2]]);
+        assert_eq!(flipped.normals[1], -Vec3::Z);
     }
 
     #[test]

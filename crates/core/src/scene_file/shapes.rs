@@ -315,10 +315,10 @@ fn box_faces(def: &ShapeDef) -> Check<Vec<Shape>> {
         .collect()
 }
 
-/// Loads and places a mesh's OBJ file.
+/// Loads and places a mesh's OBJ or PLY file.
 fn mesh(def: &ShapeDef, base_dir: &Path, placement: Option<&Placement>) -> Check<TriangleMesh> {
     let file = required(&def.file, "file", &def.kind)?;
-    let mesh = TriangleMesh::load_obj(&base_dir.join(file.get_ref()))
+    let mesh = TriangleMesh::load(&base_dir.join(file.get_ref()))
         .or_else(|e| fail(file, e.to_string()))?;
     Ok(match placement {
         Some(p) => mesh.transformed(&p.affine),
