@@ -33,6 +33,7 @@ pub mod material;
 pub mod mesh;
 pub mod metrics;
 pub mod microfacet;
+pub mod mitsuba;
 pub mod optics;
 pub mod params;
 pub mod ply;
