@@ -17,9 +17,12 @@ pub struct RenderArgs {
     #[arg(long)]
     pub stage: Option<String>,
     /// Built-in scene name, optionally with parameters (`furnace-closed:albedo=0.9`; see
-    /// `pt scenes`), or a scene file `FILE.toml`.
+    /// `pt scenes`), a scene file `FILE.toml`, or a Mitsuba 3 scene `FILE.xml`.
     #[arg(long, default_value = "cornell")]
     pub scene: String,
+    /// A `$name` parameter of a Mitsuba .xml scene, `name=value` (repeatable).
+    #[arg(long = "param", value_name = "NAME=VALUE")]
+    pub param: Vec<String>,
     /// Samples per pixel (default: the scene's; with --time: as many as the time allows).
     #[arg(long)]
     pub spp: Option<u32>,
@@ -57,7 +60,7 @@ pub fn run(args: &RenderArgs, given: &[(String, String)]) -> Result<(), CliError
         Some(name) => &stages::find(name)?.stage,
         None => stages::default_stage(),
     };
-    let scene = scenes::load(&args.scene)?;
+    let scene = scenes::load_with(&args.scene, &args.param)?;
     let d = scene.defaults;
     let settings = RenderSettings {
         width: args.width.unwrap_or(d.width),

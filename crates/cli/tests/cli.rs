@@ -277,3 +277,65 @@ fn whitted_figures_write_the_depth_sequence_and_the_table() {
         assert!(table.contains(needle), "table.md lacks {needle}:\n{table}");
     }
 }
+
+/// A Mitsuba scene renders with its `$parameters` from `--param`, its depth suggestion
+/// (max_depth 8: 7 bounces) and its ignored properties said on stderr; `--param` for a
+/// non-XML scene, an undefined parameter and an unlimited depth for a stage that needs a
+/// cap exit with code 2 and write nothing.
+#[test]
+fn mitsuba_scenes_render_with_their_parameters() {
+    let dir = tempfile::tempdir().unwrap();
+    let xml = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/cornell.xml");
+    let xml = xml.to_str().unwrap();
+    let args = [
+        "render", "--scene", xml, "--param", "spp=2", "--param", "res=8", "--out", "a.exr",
+        "--stats", "s.json",
+    ];
+    let out = pt(&args, dir.path());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(stderr.contains("warning: `near_clip`"), "{stderr}");
+    let stats: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("s.json")).unwrap()).unwrap();
+    assert_eq!(
+        (stats["width"].clone(), stats["spp"].clone()),
+        (8.into(), 2.into())
+    );
+    assert_eq!(stats["max_depth"], 7);
+    let refused = [
+        vec![
+            "render", "--scene", "cornell", "--param", "spp=2", "--out", "b.png",
+        ],
+        vec!["render", "--scene", xml, "--param", "spp", "--out", "b.png"],
+    ];
+    for args in refused {
+        let out = pt(&args, dir.path());
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains("--param"), "{stderr}");
+    }
+    let sensor = "<sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/></sensor>";
+    for (name, body, needle) in [
+        (
+            "undefined.xml",
+            format!("{sensor}<shape type=\"sphere\"><float name=\"radius\" value=\"$r\"/></shape>"),
+            "undefined.xml:1:",
+        ),
+        (
+            "unlimited.xml",
+            format!("{sensor}<integrator type=\"path\"/>"),
+            "unlimited",
+        ),
+    ] {
+        std::fs::write(
+            dir.path().join(name),
+            format!("<scene version=\"3.0.0\">{body}</scene>"),
+        )
+        .unwrap();
+        let out = pt(&["render", "--scene", name, "--out", "c.png"], dir.path());
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {stderr}");
+        assert!(stderr.contains(needle), "{name}: {stderr}");
+    }
+    assert!(!dir.path().join("b.png").exists() && !dir.path().join("c.png").exists());
+}

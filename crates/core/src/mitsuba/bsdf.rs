@@ -10,8 +10,13 @@ use crate::material::{Material, Texture};
 use std::collections::HashMap;
 
 /// The BSDF plugins the loader takes.
-pub(super) const SUPPORTED: &[&str] =
-    &["diffuse", "conductor", "roughconductor", "dielectric", "twosided"];
+pub(super) const SUPPORTED: &[&str] = &[
+    "diffuse",
+    "conductor",
+    "roughconductor",
+    "dielectric",
+    "twosided",
+];
 
 /// GGX roughness standing in for a smooth conductor with a complex index of refraction
 /// (pt's mirror has no Fresnel term; at this roughness the lobe is a mirror to the eye).
@@ -41,7 +46,11 @@ pub(super) fn resolve<'a>(n: Nested<'a>, ids: &Ids<'a>) -> Check<&'a Element> {
 }
 
 /// The material of `<bsdf>` element `el`.
-pub(super) fn material(el: &Element, ids: &Ids<'_>, warnings: &mut Vec<Warning>) -> Check<Material> {
+pub(super) fn material(
+    el: &Element,
+    ids: &Ids<'_>,
+    warnings: &mut Vec<Warning>,
+) -> Check<Material> {
     let p = Props::of(el)?;
     match p.plugin {
         "diffuse" => {
@@ -54,7 +63,11 @@ pub(super) fn material(el: &Element, ids: &Ids<'_>, warnings: &mut Vec<Warning>)
         }
         "conductor" => {
             let m = conductor_material(&p, None)?;
-            p.finish(&["material", "eta", "k", "specular_reflectance"], &[], warnings)?;
+            p.finish(
+                &["material", "eta", "k", "specular_reflectance"],
+                &[],
+                warnings,
+            )?;
             Ok(m)
         }
         "roughconductor" => {
@@ -99,7 +112,9 @@ pub(super) fn material(el: &Element, ids: &Ids<'_>, warnings: &mut Vec<Warning>)
             let index = |name: &str, default: &str| -> Check<f32> {
                 match p.float_or_name(name)? {
                     Some(Ok(x)) if x > 0.0 => Ok(x as f32),
-                    Some(Ok(x)) => Err(p.at(name).error(format!("`{name}` must be positive, got {x}"))),
+                    Some(Ok(x)) => Err(p
+                        .at(name)
+                        .error(format!("`{name}` must be positive, got {x}"))),
                     Some(Err(n)) => ior(n).ok_or_else(|| {
                         p.at(name).error(format!(
                             "unknown index of refraction `{n}`; known names are {}",
@@ -118,7 +133,12 @@ pub(super) fn material(el: &Element, ids: &Ids<'_>, warnings: &mut Vec<Warning>)
                 }
             }
             p.finish(
-                &["int_ior", "ext_ior", "specular_reflectance", "specular_transmittance"],
+                &[
+                    "int_ior",
+                    "ext_ior",
+                    "specular_reflectance",
+                    "specular_transmittance",
+                ],
                 &[],
                 warnings,
             )?;
@@ -186,9 +206,9 @@ fn roughness(p: &Props<'_>) -> Check<f32> {
                 .error("anisotropic roughness (alpha_u != alpha_v) is not supported"));
         }
         _ => {
-            return Err(p.at("alpha").error(
-                "give either `alpha`, or both `alpha_u` and `alpha_v` (equal), not a mix",
-            ));
+            return Err(p
+                .at("alpha")
+                .error("give either `alpha`, or both `alpha_u` and `alpha_v` (equal), not a mix"));
         }
     };
     if (1e-3..=1.0).contains(&value) {
@@ -251,9 +271,7 @@ fn conductor_material(p: &Props<'_>, alpha: Option<f32>) -> Check<Material> {
     }
     for (name, c) in [("eta", eta), ("k", k)] {
         if c.0.min_element() < 0.0 {
-            return Err(p
-                .at(name)
-                .error(format!("`{name}` must not be negative")));
+            return Err(p.at(name).error(format!("`{name}` must not be negative")));
         }
     }
     Ok(Material::Conductor {

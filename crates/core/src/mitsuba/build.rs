@@ -49,7 +49,11 @@ impl Build<'_> {
 }
 
 /// Builds the scene `name` of the `<scene>` element `root`.
-pub(super) fn build(root: &Element, name: &str, warnings: Vec<Warning>) -> Check<(Scene, Vec<Warning>)> {
+pub(super) fn build(
+    root: &Element,
+    name: &str,
+    warnings: Vec<Warning>,
+) -> Check<(Scene, Vec<Warning>)> {
     root.check_attrs(&["version", "type", "id", "name"], &["version"])?;
     let ids = collect_ids(root)?;
     let of = |tag: &'static str| -> Vec<&Element> {
@@ -135,7 +139,10 @@ fn collect_ids(root: &Element) -> Check<Ids<'_>> {
     walk(root, &mut ids)?;
     for alias in root.children.iter().filter(|c| c.tag == "alias") {
         alias.check_attrs(&["id", "as"], &["id", "as"])?;
-        let (id, to) = (alias.attr("id").expect("checked"), alias.attr("as").expect("checked"));
+        let (id, to) = (
+            alias.attr("id").expect("checked"),
+            alias.attr("as").expect("checked"),
+        );
         let Some(&target) = ids.get(&id.value) else {
             return Err(id.at.error(format!("alias of unknown id `{}`", id.value)));
         };

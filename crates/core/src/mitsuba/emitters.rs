@@ -66,7 +66,11 @@ fn envmap(p: &Props<'_>, ctx: &mut Build<'_>) -> Check<EnvironmentMap> {
     };
     let scale = match p.float("scale")?.unwrap_or(1.0) {
         s if s >= 0.0 => s as f32,
-        s => return Err(p.at("scale").error(format!("`scale` must not be negative, got {s}"))),
+        s => {
+            return Err(p
+                .at("scale")
+                .error(format!("`scale` must not be negative, got {s}")));
+        }
     };
     let rotation = match p.transform("to_world")? {
         Some(m) => {

@@ -107,7 +107,11 @@ pub fn parse_mitsuba(
     let mut warnings = Vec::new();
     let mut reader = tree::Reader::new(params, &mut warnings);
     let root = reader.read(source, file_name, base_dir, 0)?;
-    let unused: Vec<String> = reader.unused_given().into_iter().map(String::from).collect();
+    let unused: Vec<String> = reader
+        .unused_given()
+        .into_iter()
+        .map(String::from)
+        .collect();
     for name in unused {
         warnings.push(
             root.at

@@ -111,8 +111,7 @@ impl<'a> Props<'a> {
                 nested.push((child.value("name"), Nested::Ref(child), Cell::new(false)));
                 continue;
             }
-            if OBJECT_TAGS.contains(&tag) || (tag == "spectrum" && child.attr("type").is_some())
-            {
+            if OBJECT_TAGS.contains(&tag) || (tag == "spectrum" && child.attr("type").is_some()) {
                 nested.push((child.value("name"), Nested::Object(child), Cell::new(false)));
                 continue;
             }
@@ -355,12 +354,14 @@ fn property(el: &Element) -> Check<Value> {
         "spectrum" => el.check_attrs(&["name", "value", "filename"], &["name"])?,
         "transform" => el.check_attrs(&["name"], &["name"])?,
         "alias" | "path" => {
-            return Err(el.at.error(format!("<{tag}> is not supported inside an object")));
+            return Err(el
+                .at
+                .error(format!("<{tag}> is not supported inside an object")));
         }
         "translate" | "rotate" | "scale" | "matrix" | "lookat" => {
-            return Err(el.at.error(format!(
-                "<{tag}> can only appear inside a <transform>"
-            )));
+            return Err(el
+                .at
+                .error(format!("<{tag}> can only appear inside a <transform>")));
         }
         _ => {
             return Err(el.at.error(format!(
@@ -451,9 +452,7 @@ pub(super) fn xyz(el: &Element, default: f64) -> Check<[f64; 3]> {
     let components = ["x", "y", "z"].map(|k| el.attr(k));
     if let Some(v) = el.attr("value") {
         if let Some(c) = components.iter().flatten().next() {
-            return Err(c
-                .at
-                .error("give either `value` or `x`, `y`, `z`, not both"));
+            return Err(c.at.error("give either `value` or `x`, `y`, `z`, not both"));
         }
         return one_or_three(&v.value, &v.at, &format!("<{}>", el.tag));
     }

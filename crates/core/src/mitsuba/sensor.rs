@@ -26,14 +26,32 @@ pub(super) struct View {
 /// Properties of a film that do not change the image pt renders.
 const FILM_HARMLESS: &[(&str, &str)] = &[
     ("pixel_format", "pt writes RGB"),
-    ("component_format", "pt keeps 32-bit floats (EXR, PFM) or writes 8-bit sRGB (PNG)"),
+    (
+        "component_format",
+        "pt keeps 32-bit floats (EXR, PFM) or writes 8-bit sRGB (PNG)",
+    ),
     ("file_format", "the format is the one --out names"),
     ("banner", "pt writes no banner"),
-    ("high_quality_edges", "samples are drawn from the filter around each pixel"),
-    ("sample_border", "samples are drawn from the filter around each pixel"),
-    ("gamma", "tone mapping is --exposure and sRGB for PNG output"),
-    ("exposure", "tone mapping is --exposure and sRGB for PNG output"),
-    ("tonemap_method", "tone mapping is --exposure and sRGB for PNG output"),
+    (
+        "high_quality_edges",
+        "samples are drawn from the filter around each pixel",
+    ),
+    (
+        "sample_border",
+        "samples are drawn from the filter around each pixel",
+    ),
+    (
+        "gamma",
+        "tone mapping is --exposure and sRGB for PNG output",
+    ),
+    (
+        "exposure",
+        "tone mapping is --exposure and sRGB for PNG output",
+    ),
+    (
+        "tonemap_method",
+        "tone mapping is --exposure and sRGB for PNG output",
+    ),
 ];
 
 /// Reads `<sensor>` element `el`.
@@ -58,11 +76,19 @@ pub(super) fn sensor(el: &Element, warnings: &mut Vec<Warning>) -> Check<View> {
     };
     let Some(fov) = p.float("fov")? else {
         let at = p.at("focal_length");
-        return Err(at.error("the sensor needs `fov` (a field of view in degrees; `focal_length` is not supported)"));
+        return Err(at.error(
+            "the sensor needs `fov` (a field of view in degrees; `focal_length` is not supported)",
+        ));
     };
     let axis = p.string("fov_axis")?.unwrap_or("x");
-    let fov_x = horizontal_fov(fov, axis, width, height)
-        .map_err(|m| p.at(if m.contains("axis") { "fov_axis" } else { "fov" }).error(m))?;
+    let fov_x = horizontal_fov(fov, axis, width, height).map_err(|m| {
+        p.at(if m.contains("axis") {
+            "fov_axis"
+        } else {
+            "fov"
+        })
+        .error(m)
+    })?;
     let (from, forward, up) = match p.transform("to_world")? {
         Some(m) => frame(&affine(&m, p.at("to_world"))?).map_err(|m| p.at("to_world").error(m))?,
         None => (Vec3::ZERO, Vec3::Z, Vec3::Y),
@@ -94,8 +120,14 @@ pub(super) fn sensor(el: &Element, warnings: &mut Vec<Warning>) -> Check<View> {
         (0.0, 1.0)
     };
     let mut harmless = vec![
-        ("near_clip", "pt's rays start at the camera and are not clipped"),
-        ("far_clip", "pt's rays start at the camera and are not clipped"),
+        (
+            "near_clip",
+            "pt's rays start at the camera and are not clipped",
+        ),
+        (
+            "far_clip",
+            "pt's rays start at the camera and are not clipped",
+        ),
         ("shutter_open", "nothing moves"),
         ("shutter_close", "nothing moves"),
     ];
@@ -139,7 +171,9 @@ pub(super) fn sensor(el: &Element, warnings: &mut Vec<Warning>) -> Check<View> {
 /// `width` x `height` film.
 fn horizontal_fov(fov: f64, axis: &str, width: u32, height: u32) -> Result<f32, String> {
     if !(fov > 0.0 && fov < 180.0) {
-        return Err(format!("`fov` must lie strictly between 0 and 180 degrees, got {fov}"));
+        return Err(format!(
+            "`fov` must lie strictly between 0 and 180 degrees, got {fov}"
+        ));
     }
     let (w, h) = (f64::from(width), f64::from(height));
     let t = (0.5 * fov.to_radians()).tan();
@@ -176,7 +210,9 @@ fn frame(m: &glam::Affine3A) -> Result<(Vec3, Vec3, Vec3), String> {
     let uniform = (left.length() - up.length()).abs() <= 1e-3 * up.length()
         && (forward.length() - up.length()).abs() <= 1e-3 * up.length();
     if !(from.is_finite() && orthogonal && uniform && up.length() > 0.0) {
-        return Err("the sensor's to_world must be a rotation and translation (and uniform scale)".into());
+        return Err(
+            "the sensor's to_world must be a rotation and translation (and uniform scale)".into(),
+        );
     }
     if forward_n.cross(up_n).dot(-left_n) < 0.0 {
         return Err("the sensor's to_world mirrors the image, which pt's camera cannot".into());
@@ -326,9 +362,9 @@ pub(super) fn integrator(
                     ));
                 }
                 d => {
-                    return Err(p
-                        .at("max_depth")
-                        .error(format!("`max_depth` must be -1 (unlimited) or at least 1, got {d}")));
+                    return Err(p.at("max_depth").error(format!(
+                        "`max_depth` must be -1 (unlimited) or at least 1, got {d}"
+                    )));
                 }
             };
             let rr = match p.integer("rr_depth")?.unwrap_or(5) {
@@ -345,7 +381,12 @@ pub(super) fn integrator(
         "direct" => {
             let why = "pt's stages choose their own sample counts (the same image, other noise)";
             p.finish(
-                &["emitter_samples", "bsdf_samples", "shading_samples", "hide_emitters"],
+                &[
+                    "emitter_samples",
+                    "bsdf_samples",
+                    "shading_samples",
+                    "hide_emitters",
+                ],
                 &[
                     ("emitter_samples", why),
                     ("bsdf_samples", why),
@@ -369,12 +410,21 @@ mod tests {
     fn fov_axes_convert_to_horizontal() {
         let close = |a: f32, b: f32| (a - b).abs() < 1e-4;
         assert!(close(horizontal_fov(40.0, "x", 200, 100).unwrap(), 40.0));
-        assert!(close(horizontal_fov(40.0, "smaller", 100, 100).unwrap(), 40.0));
+        assert!(close(
+            horizontal_fov(40.0, "smaller", 100, 100).unwrap(),
+            40.0
+        ));
         // Vertical 40 degrees on a 2:1 film: tan(x / 2) = 2 tan(20).
         let wide = (2.0 * (2.0 * 20f64.to_radians().tan()).atan()).to_degrees() as f32;
         assert!(close(horizontal_fov(40.0, "y", 200, 100).unwrap(), wide));
-        assert!(close(horizontal_fov(40.0, "smaller", 200, 100).unwrap(), wide));
-        assert!(close(horizontal_fov(40.0, "larger", 200, 100).unwrap(), 40.0));
+        assert!(close(
+            horizontal_fov(40.0, "smaller", 200, 100).unwrap(),
+            wide
+        ));
+        assert!(close(
+            horizontal_fov(40.0, "larger", 200, 100).unwrap(),
+            40.0
+        ));
         assert!(horizontal_fov(40.0, "z", 1, 1).is_err());
         assert!(horizontal_fov(180.0, "x", 1, 1).is_err());
     }

@@ -1,8 +1,8 @@
 //! Shapes: `obj`, `ply`, `rectangle`, `cube`, `sphere` and `disk`, with `to_world`,
 //! `flip_normals`, a BSDF and an `area` emitter.
 
-use super::build::Build;
 use super::bsdf::resolve;
+use super::build::Build;
 use super::error::{Check, Loc};
 use super::props::Props;
 use super::transform::affine;
@@ -79,16 +79,27 @@ pub(super) fn shape(el: &Element, ctx: &mut Build<'_>) -> Check<()> {
         }
         "sphere" => {
             if flip {
-                return Err(p
-                    .at("flip_normals")
-                    .error("`flip_normals` on a sphere is not supported (pt's spheres face outwards)"));
+                return Err(p.at("flip_normals").error(
+                    "`flip_normals` on a sphere is not supported (pt's spheres face outwards)",
+                ));
             }
             let center = p.vector("center")?.unwrap_or(Vec3::ZERO);
             let radius = match p.float("radius")?.unwrap_or(1.0) {
                 r if r > 0.0 => r as f32,
-                r => return Err(p.at("radius").error(format!("`radius` must be positive, got {r}"))),
+                r => {
+                    return Err(p
+                        .at("radius")
+                        .error(format!("`radius` must be positive, got {r}")));
+                }
             };
-            add(ctx, Shape::Sphere { center, radius }, placement.as_ref(), &blame, material, emission)?;
+            add(
+                ctx,
+                Shape::Sphere { center, radius },
+                placement.as_ref(),
+                &blame,
+                material,
+                emission,
+            )?;
             takes.extend(["center", "radius"]);
         }
         local => {
@@ -171,10 +182,7 @@ fn shape_material(p: &Props<'_>, ctx: &mut Build<'_>) -> Check<MaterialId> {
             let el = resolve(n, &ctx.ids)?;
             ctx.material(el)
         }
-        [_, second, ..] => Err(second
-            .element()
-            .at
-            .error("a shape has at most one BSDF")),
+        [_, second, ..] => Err(second.element().at.error("a shape has at most one BSDF")),
     }
 }
 

@@ -28,7 +28,11 @@ fn with_sensor(body: &str) -> String {
 }
 
 /// Loads `source` (in `dir`) with `params`.
-fn load_in(source: &str, dir: &Path, params: &[(&str, &str)]) -> Result<MitsubaScene, MitsubaError> {
+fn load_in(
+    source: &str,
+    dir: &Path,
+    params: &[(&str, &str)],
+) -> Result<MitsubaScene, MitsubaError> {
     let params: Vec<(String, String)> = params
         .iter()
         .map(|(k, v)| (k.to_string(), v.to_string()))
@@ -59,9 +63,10 @@ fn error(source: &str) -> (usize, usize, String) {
 /// where its parameterisation starts.
 fn outline(s: &Shape) -> (Vec<Vec3>, Vec3) {
     match *s {
-        Shape::Parallelogram { p0, e1, e2 } => {
-            (vec![p0, p0 + e1, p0 + e2, p0 + e1 + e2], e1.cross(e2).normalize())
-        }
+        Shape::Parallelogram { p0, e1, e2 } => (
+            vec![p0, p0 + e1, p0 + e2, p0 + e1 + e2],
+            e1.cross(e2).normalize(),
+        ),
         Shape::Triangle { p0, e1, e2 } => (vec![p0, p0 + e1, p0 + e2], e1.cross(e2).normalize()),
         Shape::Sphere { center, radius } => (vec![center, Vec3::splat(radius)], Vec3::ZERO),
     }
@@ -121,7 +126,13 @@ fn cornell_xml_is_the_builtin_cornell() {
         .collect();
     assert_eq!(
         ignored,
-        ["pixel_format", "component_format", "near_clip", "far_clip", "focus_distance"]
+        [
+            "pixel_format",
+            "component_format",
+            "near_clip",
+            "far_clip",
+            "focus_distance"
+        ]
     );
     assert_eq!(xml.name, "test");
 }

@@ -270,10 +270,9 @@ impl<'w> Reader<'w> {
             }
             out.push_str(&rest[..pos]);
             let after = &rest[pos + 1..];
-            match order
-                .iter()
-                .find(|&&i| !self.params[i].key.is_empty() && after.starts_with(&self.params[i].key))
-            {
+            match order.iter().find(|&&i| {
+                !self.params[i].key.is_empty() && after.starts_with(&self.params[i].key)
+            }) {
                 Some(&i) => {
                     self.params[i].used = true;
                     out.push_str(&self.params[i].value);
