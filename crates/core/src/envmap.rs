@@ -15,6 +15,9 @@ use crate::latlong::LatLong;
 use glam::{Mat3, Vec2, Vec3};
 use std::path::Path;
 
+/// Largest radiance of a pixel after scaling (so that sums over the map stay finite).
+const MAX_RADIANCE: f32 = 1e18;
+
 /// Why an environment map cannot be made.
 #[derive(Debug, thiserror::Error)]
 pub enum EnvMapError {
@@ -26,9 +29,9 @@ pub enum EnvMapError {
         /// What went wrong.
         reason: String,
     },
-    /// A pixel is negative or not finite, after scaling.
+    /// A pixel is negative, not finite or above `1e18`, after scaling.
     #[error(
-        "environment map pixel ({x}, {y}) is {value:?}: radiance must be finite and not negative"
+        "environment map pixel ({x}, {y}) is {value:?}: radiance must be finite, not negative and at most 1e18"
     )]
     BadPixel {
         /// Column.
@@ -69,7 +72,7 @@ impl EnvironmentMap {
         let mut texels = Vec::with_capacity(image.data.len() / 3);
         for (k, p) in image.data.chunks_exact(3).enumerate() {
             let c = Rgb::new(p[0], p[1], p[2]) * scale;
-            if !(c.is_finite() && c.0.min_element() >= 0.0) {
+            if !(c.is_finite() && c.0.min_element() >= 0.0 && c.0.max_element() <= MAX_RADIANCE) {
                 return Err(EnvMapError::BadPixel {
                     x: k % width,
                     y: k / width,
@@ -224,7 +227,7 @@ mod tests {
         let e = EnvironmentMap::new(&image, 1.0, Mat3::IDENTITY).unwrap_err();
         assert_eq!(
             e.to_string(),
-            "environment map pixel (2, 0) is [2.0, -1.0, 2.0]: radiance must be finite and not negative"
+            "environment map pixel (2, 0) is [2.0, -1.0, 2.0]: radiance must be finite, not negative and at most 1e18"
         );
     }
 }

@@ -11,6 +11,9 @@ use std::rc::Rc;
 /// Deepest nesting of `<include>`s (more is taken for a cycle).
 const MAX_INCLUDE_DEPTH: usize = 16;
 
+/// Deepest nesting of elements (scenes nest a handful; this bounds the recursion).
+const MAX_NESTING: usize = 64;
+
 /// One XML element with its attributes, children and place.
 #[derive(Debug)]
 pub(super) struct Element {
@@ -158,7 +161,7 @@ impl<'w> Reader<'w> {
             .and_then(|m| m.trim().parse::<u32>().ok())
             .ok_or_else(|| at.error(format!("invalid version number `{version}`")))?;
         let upgrade = major < 2;
-        let mut root = self.element(&ctx, root, upgrade)?;
+        let mut root = self.element(&ctx, root, upgrade, 0)?;
         Ok(root.pop().expect("a <scene> converts to one element"))
     }
 
@@ -169,7 +172,14 @@ impl<'w> Reader<'w> {
         ctx: &FileContext<'_, '_>,
         node: roxmltree::Node<'_, '_>,
         upgrade: bool,
+        level: usize,
     ) -> Result<Vec<Element>, MitsubaError> {
+        if level > MAX_NESTING {
+            return Err(ctx
+                .loc(node.range().start)
+                .error(format!("elements nested deeper than {MAX_NESTING}"))
+                .into());
+        }
         let mut attrs = Vec::new();
         for a in node.attributes() {
             let at = ctx.loc(a.range_value().start);
@@ -213,7 +223,8 @@ impl<'w> Reader<'w> {
         let mut el = el;
         for child in node.children() {
             if child.is_element() {
-                el.children.extend(self.element(ctx, child, upgrade)?);
+                el.children
+                    .extend(self.element(ctx, child, upgrade, level + 1)?);
             } else if child.is_text() && child.text().is_some_and(|t| !t.trim().is_empty()) {
                 self.warnings.push(
                     ctx.loc(child.range().start)
