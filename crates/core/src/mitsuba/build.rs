@@ -123,13 +123,13 @@ fn collect_ids(root: &Element) -> Check<Ids<'_>> {
             if !OBJECT_TAGS.contains(&child.tag.as_str()) {
                 continue;
             }
-            if let Some(id) = child.attr("id") {
-                if let Some(first) = ids.insert(id.value.clone(), child) {
-                    return Err(id.at.error(format!(
-                        "duplicate id `{}` (first at line {})",
-                        id.value, first.at.line
-                    )));
-                }
+            if let Some(id) = child.attr("id")
+                && let Some(first) = ids.insert(id.value.clone(), child)
+            {
+                return Err(id.at.error(format!(
+                    "duplicate id `{}` (first at line {})",
+                    id.value, first.at.line
+                )));
             }
             walk(child, ids)?;
         }
