@@ -34,12 +34,14 @@ pub fn sidak_alpha(alpha: f64, n: usize) -> f64 {
 mod tests {
     use super::sidak_alpha;
 
-    /// One test keeps the level; 27 tests at 0.01 give the chi-square suite's 3.72e-4; the
+    /// One test keeps the level; 27 tests at 0.01 give 3.72e-4 and 28 (stage 1's chi-square
+    /// suite) 3.59e-4; the
     /// corrected level is a little above Bonferroni's `alpha / n`.
     #[test]
     fn sidak_alpha_matches_known_levels() {
         assert!((sidak_alpha(0.05, 1) - 0.05).abs() < 1e-15);
         assert!((sidak_alpha(0.01, 27) - 3.7216e-4).abs() < 1e-8);
+        assert!((sidak_alpha(0.01, 28) - 3.5888e-4).abs() < 1e-8);
         let (alpha, n) = (0.01, 1728);
         let a = sidak_alpha(alpha, n);
         assert!(a > alpha / n as f64 && a < 1.01 * alpha / n as f64, "{a}");

@@ -265,3 +265,21 @@ fn envmap_lights_load_exr_and_hdr() {
         "{e}"
     );
 }
+
+/// A mesh file ending in `.ply` is read as PLY.
+#[test]
+fn ply_meshes_load_beside_obj() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("quad.ply"),
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n\
+         property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n\
+         0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n",
+    )
+    .unwrap();
+    let source = "[camera]\nfrom = [0, 0, 5]\nto = [0, 0, 0]\nfov = 40\n\
+                  [materials.m]\ntype = \"diffuse\"\nalbedo = [0.5, 0.5, 0.5]\n\
+                  [[shapes]]\ntype = \"mesh\"\nfile = \"quad.ply\"\nmaterial = \"m\"\n";
+    let s = parse_scene(source, "ply.toml", dir.path()).unwrap();
+    assert_eq!(s.prims.len(), 2);
+}
