@@ -81,8 +81,54 @@ pub enum Light {
         /// Radiant intensity (W/sr per channel).
         intensity: Rgb,
     },
+    /// A spot light (Mitsuba's `spot`): a point light whose intensity falls off linearly in
+    /// angle from `beam` to `cutoff` around its axis, and is zero beyond (a delta light).
+    Spot(Spot),
     /// The scene's environment.
     Environment(Environment),
+}
+
+/// A spot light's position, axis and cone.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Spot {
+    /// Position.
+    pub position: Vec3,
+    /// Unit direction of the cone's axis.
+    pub axis: Vec3,
+    /// Radiant intensity on the axis (W/sr per channel).
+    pub intensity: Rgb,
+    /// Half-angle of the cone beyond which nothing is emitted, in radians.
+    pub cutoff: f32,
+    /// Half-angle within which the full intensity is emitted, in radians (at most `cutoff`).
+    pub beam: f32,
+}
+
+impl Spot {
+    /// The fraction of the axis intensity emitted in unit direction `w` (from the light):
+    /// 1 within `beam`, falling linearly in angle to 0 at `cutoff`.
+    pub fn falloff(&self, w: Vec3) -> f32 {
+        let cos_theta = w.dot(self.axis);
+        if cos_theta <= self.cutoff.cos() {
+            0.0
+        } else if cos_theta >= self.beam.cos() {
+            1.0
+        } else {
+            ((self.cutoff - cos_theta.clamp(-1.0, 1.0).acos()) / (self.cutoff - self.beam))
+                .clamp(0.0, 1.0)
+        }
+    }
+
+    /// Power per unit intensity, `integral falloff d omega`
+    /// `= 2 pi (1 - (sin c - sin b) / (c - b))` for cutoff `c` and beam `b`
+    /// (`2 pi (1 - cos c)` when they are equal).
+    pub fn solid_angle(&self) -> f32 {
+        let (c, b) = (self.cutoff, self.beam);
+        if c - b < 1e-6 {
+            2.0 * PI * (1.0 - c.cos())
+        } else {
+            2.0 * PI * (1.0 - (c.sin() - b.sin()) / (c - b))
+        }
+    }
 }
 
 impl Light {
@@ -94,15 +140,16 @@ impl Light {
                 PI * area * le.average() * if *two_sided { 2.0 } else { 1.0 }
             }
             Light::Point { intensity, .. } => 4.0 * PI * intensity.average(),
+            Light::Spot(spot) => spot.solid_angle() * spot.intensity.average(),
             Light::Environment(env) => {
                 PI * scene_radius * scene_radius * PI * env.average().average()
             }
         }
     }
 
-    /// True for lights that no ray can hit (point lights).
+    /// True for lights that no ray can hit (point and spot lights).
     pub fn is_delta(&self) -> bool {
-        matches!(self, Light::Point { .. })
+        matches!(self, Light::Point { .. } | Light::Spot(_))
     }
 }
 
@@ -131,13 +178,13 @@ pub enum LightSampling {
 pub struct LightSample {
     /// Unit direction from the reference point towards the light.
     pub wi: Vec3,
-    /// Radiance arriving along `wi` (for a point light: intensity / distance^2).
+    /// Radiance arriving along `wi` (for a point or spot light: intensity / distance^2).
     pub li: Rgb,
     /// Density of `wi` in solid angle (1 for delta lights); light selection not included.
     pub pdf: f32,
     /// The point on the light (for environments: `None`).
     pub point: Option<LightPoint>,
-    /// True for point lights.
+    /// True for point and spot lights.
     pub delta: bool,
 }
 
@@ -146,8 +193,44 @@ pub struct LightSample {
 pub struct LightPoint {
     /// Position.
     pub p: Vec3,
-    /// Unit surface normal at `p` (zero for point lights).
+    /// Unit surface normal at `p` (zero for point and spot lights).
     pub n: Vec3,
     /// Error bound of `p`.
     pub error: f32,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The falloff is 1 within the beam, linear in angle to 0 at the cutoff; its integral
+    /// over the sphere (midpoint rule in theta) is `solid_angle`.
+    #[test]
+    fn spot_falloff_and_its_integral() {
+        let spot = Spot {
+            position: Vec3::ZERO,
+            axis: Vec3::Z,
+            intensity: Rgb::WHITE,
+            cutoff: 0.5,
+            beam: 0.3,
+        };
+        let at = |theta: f32| spot.falloff(Vec3::new(theta.sin(), 0.0, theta.cos()));
+        assert_eq!((at(0.0), at(0.29), at(0.51)), (1.0, 1.0, 0.0));
+        assert!((at(0.4) - 0.5).abs() < 1e-5);
+        let n = 100_000;
+        let integral: f64 = (0..n)
+            .map(|i| {
+                let theta = (i as f64 + 0.5) / n as f64 * std::f64::consts::PI;
+                f64::from(at(theta as f32)) * theta.sin() * std::f64::consts::PI / n as f64
+            })
+            .sum::<f64>()
+            * 2.0
+            * std::f64::consts::PI;
+        assert!(
+            (integral - f64::from(spot.solid_angle())).abs() < 1e-4,
+            "{integral}"
+        );
+        let hard = Spot { beam: 0.5, ..spot };
+        assert!((hard.solid_angle() - 2.0 * PI * (1.0 - 0.5f32.cos())).abs() < 1e-6);
+    }
 }

@@ -1,4 +1,5 @@
-//! Emitters outside shapes: `point`, `constant` and `envmap` (at most one environment).
+//! Emitters outside shapes: `point`, `spot`, `constant` and `envmap` (at most one
+//! environment).
 
 use super::build::Build;
 use super::error::Check;
@@ -7,7 +8,7 @@ use super::transform::affine;
 use super::tree::Element;
 use crate::color::Rgb;
 use crate::envmap::EnvironmentMap;
-use crate::light::Environment;
+use crate::light::{Environment, Spot};
 use glam::{Mat3, Vec3};
 
 /// Adds `<emitter>` element `el` to the scene.
@@ -35,6 +36,38 @@ pub(super) fn emitter(el: &Element, ctx: &mut Build<'_>) -> Check<()> {
             ctx.b.point_light(position, intensity);
             p.finish(&["position", "to_world", "intensity"], &[], &mut ctx.warnings)
         }
+        "spot" => {
+            let m = match p.transform("to_world")? {
+                Some(m) => affine(&m, p.at("to_world"))?,
+                None => glam::Affine3A::IDENTITY,
+            };
+            let axis = m.transform_vector3(Vec3::Z).normalize_or_zero();
+            if axis == Vec3::ZERO {
+                return Err(p.at("to_world").error("the spot's to_world flattens its axis"));
+            }
+            let degrees = |name: &str, default: f64, max: f64| -> Check<f32> {
+                match p.float(name)?.unwrap_or(default) {
+                    x if x > 0.0 && x <= max => Ok(x.to_radians() as f32),
+                    x => Err(p
+                        .at(name)
+                        .error(format!("`{name}` must lie in (0, {max}] degrees, got {x}"))),
+                }
+            };
+            let cutoff = degrees("cutoff_angle", 20.0, 180.0)?;
+            let beam = degrees("beam_width", f64::from(cutoff.to_degrees()) * 0.75, f64::from(cutoff.to_degrees()))?;
+            ctx.b.spot_light(Spot {
+                position: m.transform_point3(Vec3::ZERO),
+                axis,
+                intensity: radiance("intensity")?,
+                cutoff,
+                beam,
+            });
+            p.finish(
+                &["to_world", "intensity", "cutoff_angle", "beam_width"],
+                &[],
+                &mut ctx.warnings,
+            )
+        }
         "constant" | "envmap" => {
             if ctx.has_environment {
                 return Err(p.el.at.error(
@@ -54,7 +87,7 @@ pub(super) fn emitter(el: &Element, ctx: &mut Build<'_>) -> Check<()> {
         }
         "area" => Err(p.el.at.error("an `area` emitter belongs inside a <shape>")),
         other => Err(p.el.at.error(format!(
-            "unsupported emitter `{other}`; supported are `area` (inside a shape), `point`, `constant`, `envmap`"
+            "unsupported emitter `{other}`; supported are `area` (inside a shape), `point`, `spot`, `constant`, `envmap`"
         ))),
     }
 }

@@ -29,11 +29,11 @@
 //! | `<integrator>` | `path` (`max_depth`, `rr_depth`), `direct` | suggested depths in bounces: Mitsuba's `max_depth` counts one more (1 is emission only), -1 (its default) is `unlimited`; `rr_depth` becomes `rr-min-depth = rr_depth - 1`; `direct` suggests depth 1 |
 //! | `<shape>` | `obj`, `ply` (`filename`, `face_normals`), `rectangle`, `cube`, `sphere` (`center`, `radius`), `disk` (a fan of 256 triangles) | `to_world`, `flip_normals` (not on spheres), one `<bsdf>` or `<ref>` (diffuse 0.5 if none), one `area` emitter; meshes without normals get Mitsuba's angle-weighted vertex normals |
 //! | `<bsdf>` | `diffuse` (`reflectance`), `conductor` and `roughconductor` (`material` `none`, `Au`, `Ag`, `Cu`, `Al`, or `eta` and `k`; `distribution` must be `ggx`, `alpha` in `[0.001, 1]`), `dielectric` (`int_ior`, `ext_ior`, by value or name), `twosided` (around a diffuse BSDF; around a conductor with a warning) | a smooth conductor of material `none` is a mirror (tinted by `specular_reflectance`), of another material a GGX conductor of roughness 0.001 |
-//! | `<emitter>` | `area` (in a shape: `radiance`), `point` (`position` or `to_world`, `intensity`), `constant` (`radiance`), `envmap` (`filename` of an EXR, HDR, PFM or PNG image, `scale`, `to_world` a rotation) | at most one environment |
+//! | `<emitter>` | `area` (in a shape: `radiance`), `point` (`position` or `to_world`, `intensity`), `spot` (`to_world`, `intensity`, `cutoff_angle`, `beam_width`), `constant` (`radiance`), `envmap` (`filename` of an EXR, HDR, PFM or PNG image, `scale`, `to_world` a rotation) | at most one environment |
 //!
 //! Not supported, each an error naming it: other sensors, films, filters, samplers,
 //! integrators, shapes, BSDFs (`thindielectric`, `plastic`, `roughdielectric`, `principled`,
-//! ...) and emitters (`spot`, `directional`, ...), textures, media, anisotropic roughness,
+//! ...) and emitters (`directional`, `sunsky`, ...), textures, media, anisotropic roughness,
 //! Beckmann microfacets.
 //!
 //! # Implementation

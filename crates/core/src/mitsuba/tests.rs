@@ -416,7 +416,8 @@ fn bsdfs_of_every_kind() {
     );
 }
 
-/// Every emitter: `area` in a shape, `point` by `position` or `to_world`, `constant` and
+/// Every emitter: `area` in a shape, `point` by `position` or `to_world`, `spot` (Mitsuba's
+/// default cone: beam 3/4 of the cutoff), `constant` and
 /// `envmap` (scaled and turned; the translation of its transform is a warning).
 #[test]
 fn emitters_of_every_kind() {
@@ -424,9 +425,20 @@ fn emitters_of_every_kind() {
         "<shape type=\"rectangle\"><emitter type=\"area\"><rgb name=\"radiance\" value=\"1, 2, 3\"/></emitter></shape>\
          <emitter type=\"point\"><point name=\"position\" value=\"0, 4, 0\"/><rgb name=\"intensity\" value=\"5\"/></emitter>\
          <emitter type=\"point\"><transform name=\"to_world\"><translate x=\"2\"/></transform></emitter>\
-         <emitter type=\"constant\"><rgb name=\"radiance\" value=\"0.5\"/></emitter>",
+         <emitter type=\"constant\"><rgb name=\"radiance\" value=\"0.5\"/></emitter>\
+         <emitter type=\"spot\"><float name=\"cutoff_angle\" value=\"30\"/><transform name=\"to_world\">\
+         <lookat origin=\"0, 3, 0\" target=\"0, 0, 0\" up=\"1, 0, 0\"/></transform></emitter>",
     ))
     .scene;
+    let Light::Spot(spot) = s.lights[3] else {
+        panic!("{:?}", s.lights[3])
+    };
+    assert_eq!(spot.position, Vec3::new(0.0, 3.0, 0.0));
+    assert!((spot.axis - Vec3::NEG_Y).length() < 1e-6);
+    assert!(
+        (spot.cutoff.to_degrees() - 30.0).abs() < 1e-4
+            && (spot.beam.to_degrees() - 22.5).abs() < 1e-4
+    );
     assert!(
         matches!(s.lights[0], Light::Area { le, two_sided: false, .. } if le == Rgb::new(1.0, 2.0, 3.0))
     );
@@ -522,7 +534,7 @@ fn unsupported_elements_are_located_errors() {
         ("<shape type=\"cylinder\"/>".into(), "unsupported shape `cylinder`; supported are `obj`, `ply`"),
         ("<bsdf type=\"plastic\"/>".into(), "unsupported BSDF `plastic`; supported are `diffuse`"),
         ("<bsdf type=\"thindielectric\"/>".into(), "unsupported BSDF `thindielectric`"),
-        ("<emitter type=\"spot\"/>".into(), "unsupported emitter `spot`"),
+        ("<emitter type=\"spot\"><float name=\"beam_width\" value=\"30\"/></emitter>".into(), "`beam_width` must lie in (0, 20] degrees"),
         ("<emitter type=\"directional\"/>".into(), "unsupported emitter `directional`"),
         ("<emitter type=\"area\"/>".into(), "belongs inside a <shape>"),
         ("<texture type=\"bitmap\"/>".into(), "<texture> is not supported"),

@@ -6,7 +6,7 @@ use crate::bvh::Bvh;
 use crate::camera::CameraDesc;
 use crate::color::Rgb;
 use crate::filter::Filter;
-use crate::light::{Environment, Light};
+use crate::light::{Environment, Light, Spot};
 use crate::material::Material;
 use crate::mesh::TriangleMesh;
 use crate::shape::Shape;
@@ -104,6 +104,12 @@ impl SceneBuilder {
             position,
             intensity,
         });
+        self
+    }
+
+    /// Adds a spot light.
+    pub fn spot_light(&mut self, spot: Spot) -> &mut Self {
+        self.point_lights.push(Light::Spot(spot));
         self
     }
 

@@ -40,6 +40,26 @@ impl Scene {
                     delta: true,
                 })
             }
+            Light::Spot(spot) => {
+                let d = spot.position - p;
+                let dist_sq = d.length_squared();
+                let wi = d / dist_sq.sqrt();
+                let falloff = spot.falloff(-wi);
+                if !(dist_sq > 0.0 && falloff > 0.0) {
+                    return None;
+                }
+                Some(LightSample {
+                    wi,
+                    li: spot.intensity * (falloff / dist_sq),
+                    pdf: 1.0,
+                    point: Some(LightPoint {
+                        p: spot.position,
+                        n: Vec3::ZERO,
+                        error: 0.0,
+                    }),
+                    delta: true,
+                })
+            }
             Light::Environment(env) => {
                 let (wi, pdf) = env.sample(u)?;
                 Some(LightSample {
@@ -99,7 +119,7 @@ impl Scene {
     /// from `p` to `hit` on light `i` (for MIS after a BSDF sample hit it).
     pub fn light_pdf(&self, i: usize, p: Vec3, hit: &Hit, how: LightSampling) -> f32 {
         match &self.lights[i] {
-            Light::Point { .. } => 0.0,
+            Light::Point { .. } | Light::Spot(_) => 0.0,
             Light::Environment(_) => 0.0,
             Light::Area { prim, .. } => {
                 let shape = &self.prims[*prim as usize].shape;

@@ -92,7 +92,7 @@ impl Hit {
 pub struct SceneFeatures {
     /// Number of emitting primitives.
     pub area_lights: usize,
-    /// Number of point lights.
+    /// Number of point and spot lights (the delta lights).
     pub point_lights: usize,
     /// Whether an environment emits.
     pub environment: bool,
@@ -299,8 +299,46 @@ impl Scene {
 
 #[cfg(test)]
 mod tests {
-    use super::RenderDefaults;
+    use super::{RenderDefaults, SceneBuilder};
+    use crate::camera::CameraDesc;
+    use crate::color::Rgb;
+    use crate::light::{LightSampling, Spot};
     use crate::params::UNLIMITED;
+    use glam::{Vec2, Vec3};
+
+    /// A spot light is sampled like a point light within its cone (intensity times falloff
+    /// over distance squared, a delta sample) and gives nothing outside it.
+    #[test]
+    fn spot_lights_light_their_cone_only() {
+        let camera = CameraDesc {
+            from: Vec3::Z,
+            to: Vec3::ZERO,
+            up: Vec3::Y,
+            fov_deg: 40.0,
+            lens_radius: 0.0,
+            focus_distance: 1.0,
+        };
+        let mut b = SceneBuilder::new("spot", camera);
+        b.spot_light(Spot {
+            position: Vec3::new(0.0, 2.0, 0.0),
+            axis: Vec3::NEG_Y,
+            intensity: Rgb::splat(8.0),
+            cutoff: 0.5,
+            beam: 0.3,
+        });
+        let s = b.build();
+        assert!(s.lights[0].is_delta() && s.features.point_lights == 1);
+        let below = s
+            .sample_light(0, Vec3::ZERO, Vec2::ZERO, LightSampling::Area)
+            .expect("inside the beam");
+        assert!(below.delta && below.pdf == 1.0 && below.li == Rgb::splat(2.0));
+        assert!((below.wi - Vec3::Y).length() < 1e-6);
+        let outside = Vec3::new(2.0, 0.0, 0.0);
+        assert!(
+            s.sample_light(0, outside, Vec2::ZERO, LightSampling::Area)
+                .is_none()
+        );
+    }
 
     /// An unlimited depth is suggested as `unlimited` (the number would be refused), and a
     /// Russian-roulette depth as `rr-min-depth`.
