@@ -2,7 +2,7 @@
 
 use crate::ply::{PlyError, load_ply};
 use crate::shape::Shape;
-use glam::{Affine3A, Mat3, Vec3};
+use glam::{Affine3A, Mat3, Vec2, Vec3};
 use std::f32::consts::PI;
 use std::path::Path;
 
@@ -13,6 +13,8 @@ pub struct TriangleMesh {
     pub positions: Vec<Vec3>,
     /// Per-vertex shading normals: empty, or one per position.
     pub normals: Vec<Vec3>,
+    /// Per-vertex texture coordinates: empty, or one per position.
+    pub uvs: Vec<Vec2>,
     /// Vertex indices of each triangle, counter-clockwise seen from the front.
     pub indices: Vec<[u32; 3]>,
 }
@@ -65,6 +67,7 @@ impl TriangleMesh {
         })?;
         let mut mesh = TriangleMesh::default();
         let mut all_have_normals = true;
+        let mut all_have_uvs = true;
         for m in &models {
             let base = mesh.positions.len() as u32;
             let m = &m.mesh;
@@ -82,6 +85,12 @@ impl TriangleMesh {
             } else {
                 all_have_normals = false;
             }
+            if m.texcoords.len() * 3 == m.positions.len() * 2 {
+                mesh.uvs
+                    .extend(m.texcoords.chunks_exact(2).map(|t| Vec2::new(t[0], t[1])));
+            } else {
+                all_have_uvs = false;
+            }
             mesh.indices.extend(
                 m.indices
                     .chunks_exact(3)
@@ -90,6 +99,9 @@ impl TriangleMesh {
         }
         if !all_have_normals {
             mesh.normals.clear();
+        }
+        if !all_have_uvs {
+            mesh.uvs.clear();
         }
         if mesh.indices.is_empty() {
             return Err(MeshError::Empty {
@@ -185,12 +197,21 @@ impl TriangleMesh {
                 .iter()
                 .map(|n| (normal_matrix * *n).normalize_or_zero())
                 .collect(),
+            uvs: self.uvs.clone(),
             indices: self
                 .indices
                 .iter()
                 .map(|&[a, b, c]| if flip { [a, c, b] } else { [a, b, c] })
                 .collect(),
         }
+    }
+
+    /// Each triangle's three texture coordinates (if the mesh has them), in the order of
+    /// [`TriangleMesh::triangles`].
+    pub fn triangle_uvs(&self) -> impl Iterator<Item = Option<[Vec2; 3]>> + '_ {
+        self.indices
+            .iter()
+            .map(|t| (!self.uvs.is_empty()).then(|| t.map(|i| self.uvs[i as usize])))
     }
 
     /// The triangles as shapes, with each triangle's three vertex normals (if any).
@@ -311,6 +332,7 @@ mod tests {
                 Vec3::new(0.0, 1.0, 1.0),
             ],
             normals: Vec::new(),
+            uvs: Vec::new(),
             indices: vec![[0, 1, 2], [0, 2, 3]],
         }
         .with_vertex_normals();

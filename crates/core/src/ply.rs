@@ -1,10 +1,12 @@
 //! PLY meshes (ASCII, binary little and big endian) through `ply-rs-bw`: vertex positions
-//! (`x`, `y`, `z`), optional normals (`nx`, `ny`, `nz`), and faces (`vertex_indices` or
-//! `vertex_index`) of three or four vertices, quads split into two triangles along their
-//! first diagonal. Other elements and properties (colours, texture coordinates) are ignored.
+//! (`x`, `y`, `z`), optional normals (`nx`, `ny`, `nz`) and texture coordinates (`u`, `v`,
+//! or `s`, `t`, or `texture_u`, `texture_v`, or `texture_s`, `texture_t`), and faces
+//! (`vertex_indices` or `vertex_index`) of three or four vertices, quads split into two
+//! triangles along their first diagonal. Other elements and properties (colours) are
+//! ignored.
 
 use crate::mesh::TriangleMesh;
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use ply_rs_bw::parser::Parser;
 use ply_rs_bw::ply::{DefaultElement, Property};
 use std::path::Path;
@@ -58,9 +60,20 @@ pub fn load_ply(path: &Path) -> Result<TriangleMesh, PlyError> {
 /// The mesh of the `vertex` and `face` elements.
 fn mesh(vertices: &[DefaultElement], faces: &[DefaultElement]) -> Result<TriangleMesh, String> {
     let mut mesh = TriangleMesh::default();
-    let has_normals = vertices
-        .first()
-        .is_some_and(|v| ["nx", "ny", "nz"].iter().all(|k| v.contains_key(*k)));
+    let has = |keys: &[&str]| {
+        vertices
+            .first()
+            .is_some_and(|v| keys.iter().all(|k| v.contains_key(*k)))
+    };
+    let has_normals = has(&["nx", "ny", "nz"]);
+    let uv_keys = [
+        ["u", "v"],
+        ["s", "t"],
+        ["texture_u", "texture_v"],
+        ["texture_s", "texture_t"],
+    ]
+    .into_iter()
+    .find(|k| has(k));
     for (i, v) in vertices.iter().enumerate() {
         let get = |key: &str| {
             v.get(key)
@@ -72,6 +85,9 @@ fn mesh(vertices: &[DefaultElement], faces: &[DefaultElement]) -> Result<Triangl
         if has_normals {
             mesh.normals
                 .push(Vec3::new(get("nx")?, get("ny")?, get("nz")?));
+        }
+        if let Some([u, v]) = uv_keys {
+            mesh.uvs.push(Vec2::new(get(u)?, get(v)?));
         }
     }
     let n = mesh.positions.len() as u32;
@@ -107,12 +123,13 @@ mod tests {
 
     const HEADER: &str = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\n\
         property float y\nproperty float z\nproperty float nx\nproperty float ny\n\
-        property float nz\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
-    const VERTICES: [[f32; 6]; 4] = [
-        [0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
-        [1.0, 0.0, 0.0, 0.0, 0.0, 1.0],
-        [1.0, 1.0, 0.0, 0.0, 0.0, 1.0],
-        [0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+        property float nz\nproperty float s\nproperty float t\nelement face 1\n\
+        property list uchar int vertex_indices\nend_header\n";
+    const VERTICES: [[f32; 8]; 4] = [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.5, 0.0],
+        [1.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.5, 0.5],
+        [0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.5],
     ];
 
     /// The unit square as one quad, in the given encoding.
@@ -142,7 +159,8 @@ mod tests {
         bytes
     }
 
-    /// Every encoding gives the same two triangles with their normals.
+    /// Every encoding gives the same two triangles with their normals and texture
+    /// coordinates.
     #[test]
     fn ascii_and_binary_quads_load_alike() {
         let dir = tempfile::tempdir().unwrap();
@@ -153,6 +171,7 @@ mod tests {
             assert_eq!(mesh.indices, [[0, 1, 2], [0, 2, 3]], "{format}");
             assert_eq!(mesh.positions[2], Vec3::new(1.0, 1.0, 0.0), "{format}");
             assert_eq!(mesh.normals, [Vec3::Z; 4], "{format}");
+            assert_eq!(mesh.uvs[2], Vec2::splat(0.5), "{format}");
         }
     }
 

@@ -75,7 +75,10 @@ pub(super) fn shape(el: &Element, ctx: &mut Build<'_>) -> Check<()> {
             }
             ctx.b.mesh(&mesh, material, emission);
             takes.extend(["filename", "face_normals", "flip_tex_coords"]);
-            harmless.push(("flip_tex_coords", "pt does not use texture coordinates"));
+            harmless.push((
+                "flip_tex_coords",
+                "textures are not supported, so texture coordinates do not change the image",
+            ));
         }
         "sphere" => {
             if flip {

@@ -10,7 +10,7 @@ use crate::light::{Environment, Light, Spot};
 use crate::material::Material;
 use crate::mesh::TriangleMesh;
 use crate::shape::Shape;
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 /// An area light's emission, attached to a shape.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -32,6 +32,7 @@ pub struct SceneBuilder {
     prims: Vec<Primitive>,
     emissions: Vec<Option<Emission>>,
     vertex_normals: Vec<[Vec3; 3]>,
+    vertex_uvs: Vec<[Vec2; 3]>,
     materials: Vec<Material>,
     point_lights: Vec<Light>,
     environment: Option<Environment>,
@@ -48,6 +49,7 @@ impl SceneBuilder {
             prims: Vec::new(),
             emissions: Vec::new(),
             vertex_normals: Vec::new(),
+            vertex_uvs: Vec::new(),
             materials: Vec::new(),
             point_lights: Vec::new(),
             environment: None,
@@ -82,7 +84,7 @@ impl SceneBuilder {
         material: MaterialId,
         emission: Option<Emission>,
     ) -> &mut Self {
-        self.push(shape, material, emission, None)
+        self.push(shape, material, emission, None, None)
     }
 
     /// Adds every triangle of a mesh.
@@ -92,8 +94,8 @@ impl SceneBuilder {
         material: MaterialId,
         emission: Option<Emission>,
     ) -> &mut Self {
-        for (tri, normals) in mesh.triangles() {
-            self.push(tri, material, emission, normals);
+        for ((tri, normals), uvs) in mesh.triangles().zip(mesh.triangle_uvs()) {
+            self.push(tri, material, emission, normals, uvs);
         }
         self
     }
@@ -125,6 +127,7 @@ impl SceneBuilder {
         material: MaterialId,
         emission: Option<Emission>,
         normals: Option<[Vec3; 3]>,
+        uvs: Option<[Vec2; 3]>,
     ) -> &mut Self {
         let normals = match normals {
             Some(n) => {
@@ -133,11 +136,19 @@ impl SceneBuilder {
             }
             None => NONE,
         };
+        let uvs = match uvs {
+            Some(t) => {
+                self.vertex_uvs.push(t);
+                self.vertex_uvs.len() as u32 - 1
+            }
+            None => NONE,
+        };
         self.prims.push(Primitive {
             shape,
             material: material.0,
             light: NONE,
             normals,
+            uvs,
         });
         self.emissions.push(emission.filter(|e| !e.le.is_black()));
         self
@@ -183,6 +194,7 @@ impl SceneBuilder {
             name: self.name,
             prims,
             vertex_normals: self.vertex_normals,
+            vertex_uvs: self.vertex_uvs,
             materials: self.materials,
             lights,
             environment,

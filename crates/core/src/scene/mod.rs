@@ -32,6 +32,8 @@ pub struct Primitive {
     pub light: u32,
     /// Index into the scene's vertex normals, or [`NONE`].
     pub normals: u32,
+    /// Index into the scene's vertex texture coordinates, or [`NONE`].
+    pub uvs: u32,
 }
 
 /// A ray-surface intersection with everything shading needs.
@@ -45,7 +47,8 @@ pub struct Hit {
     pub ng: Vec3,
     /// Unit shading normal, in the same hemisphere as `ng`.
     pub ns: Vec3,
-    /// Surface coordinates.
+    /// Surface coordinates: a mesh's texture coordinates where it has them, else the
+    /// shape's own parameterisation.
     pub uv: Vec2,
     /// Bound on the absolute floating-point error of `p`.
     pub error: f32,
@@ -161,6 +164,8 @@ pub struct Scene {
     pub prims: Vec<Primitive>,
     /// Vertex normals of mesh triangles, referenced by [`Primitive::normals`].
     pub vertex_normals: Vec<[Vec3; 3]>,
+    /// Vertex texture coordinates of mesh triangles, referenced by [`Primitive::uvs`].
+    pub vertex_uvs: Vec<[Vec2; 3]>,
     /// Materials, referenced by [`Primitive::material`].
     pub materials: Vec<Material>,
     /// All lights; area lights reference their primitive.
@@ -233,12 +238,18 @@ impl Scene {
         if !ns.is_finite() || ns == Vec3::ZERO {
             ns = ng;
         }
+        let uv = if prim.uvs == NONE {
+            sp.uv
+        } else {
+            let [t0, t1, t2] = self.vertex_uvs[prim.uvs as usize];
+            t0 * (1.0 - h.uv.x - h.uv.y) + t1 * h.uv.x + t2 * h.uv.y
+        };
         Hit {
             t: h.t,
             p: sp.p,
             ng,
             ns,
-            uv: sp.uv,
+            uv,
             error: sp.error,
             prim: k as u32,
             material: prim.material,

@@ -55,7 +55,7 @@
 //! | `"rectangle"` | `corner`, `edge1`, `edge2`: the parallelogram `corner + a edge1 + b edge2`, `a, b` in `[0, 1]`; its front side faces along `edge1 x edge2` |
 //! | `"triangle"` | `p0`, `p1`, `p2`; front side along `(p1 - p0) x (p2 - p0)` |
 //! | `"box"` | the cube `[-1, 1]^3`, or the box between corners `min` and `max`; faces point outwards |
-//! | `"mesh"` | `file`: a Wavefront OBJ or PLY (`.ply`) file, relative to the scene file's directory |
+//! | `"mesh"` | `file`: a Wavefront OBJ or PLY (`.ply`) file, relative to the scene file's directory; its texture coordinates (OBJ `vt`, PLY `u` and `v`), if every vertex has them, are the `u`, `v` of checker albedos, else each triangle's barycentrics |
 //!
 //! Every shape also takes:
 //!

@@ -266,15 +266,16 @@ fn envmap_lights_load_exr_and_hdr() {
     );
 }
 
-/// A mesh file ending in `.ply` is read as PLY.
+/// A mesh file ending in `.ply` is read as PLY; its texture coordinates are the hits' `uv`.
 #[test]
 fn ply_meshes_load_beside_obj() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(
         dir.path().join("quad.ply"),
         "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n\
-         property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n\
-         0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n",
+         property float z\nproperty float u\nproperty float v\nelement face 1\n\
+         property list uchar int vertex_indices\nend_header\n\
+         0 0 0 0 0\n1 0 0 2 0\n1 1 0 2 3\n0 1 0 0 3\n4 0 1 2 3\n",
     )
     .unwrap();
     let source = "[camera]\nfrom = [0, 0, 5]\nto = [0, 0, 0]\nfov = 40\n\
@@ -282,4 +283,11 @@ fn ply_meshes_load_beside_obj() {
                   [[shapes]]\ntype = \"mesh\"\nfile = \"quad.ply\"\nmaterial = \"m\"\n";
     let s = parse_scene(source, "ply.toml", dir.path()).unwrap();
     assert_eq!(s.prims.len(), 2);
+    let ray = crate::Ray::new(Vec3::new(0.25, 0.5, 5.0), Vec3::NEG_Z);
+    let hit = s.intersect(&ray).expect("the quad");
+    assert!(
+        (hit.uv - glam::Vec2::new(0.5, 1.5)).length() < 1e-5,
+        "{}",
+        hit.uv
+    );
 }
