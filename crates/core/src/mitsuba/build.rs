@@ -96,8 +96,9 @@ pub(super) fn build(
         match child.tag.as_str() {
             "sensor" | "integrator" | "alias" => {}
             "bsdf" => {
-                // Checked here so that errors in unused BSDFs show too; added when used.
-                material(child, &ctx.ids, &mut ctx.warnings)?;
+                // Checked here so that errors in unused BSDFs show too; added (and its
+                // warnings kept) when a shape uses it.
+                material(child, &ctx.ids, &mut Vec::new())?;
             }
             "shape" => shape(child, &mut ctx)?,
             "emitter" => emitter(child, &mut ctx)?,

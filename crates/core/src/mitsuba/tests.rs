@@ -520,8 +520,13 @@ fn parameters_includes_and_old_versions() {
     let old = "<scene version=\"0.6.0\"><integrator type=\"path\"><integer name=\"maxDepth\" value=\"5\"/></integrator>\
         <sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/><transform name=\"toWorld\"><translate z=\"5\"/></transform>\
         <sampler type=\"independent\"><integer name=\"sampleCount\" value=\"8\"/></sampler></sensor></scene>";
-    let s = load(old).scene;
+    let old = old.replace(
+        "</scene>",
+        "<shape type=\"cube\"><bsdf type=\"diffuse\"><rgb name=\"diffuseReflectance\" value=\"0.2\"/></bsdf></shape></scene>",
+    );
+    let s = load(&old).scene;
     assert_eq!((s.defaults.max_depth, s.defaults.spp), (Some(4), 8));
+    assert_eq!(s.materials, [Material::diffuse(Rgb::splat(0.2))]);
     assert_eq!(s.camera.from, Vec3::new(0.0, 0.0, 5.0));
 }
 

@@ -2,7 +2,8 @@
 //! places, after Mitsuba's text-level steps: `$name` parameters substituted in every
 //! attribute (given ones first, then `<default>`s, in document order), `<include>`d scenes
 //! spliced in, and the camelCase property names of scenes older than version 2 renamed to
-//! snake_case (as Mitsuba 3 upgrades them).
+//! snake_case, a diffuse BSDF's `diffuseReflectance` to `reflectance` (as Mitsuba 3 upgrades
+//! them).
 
 use super::error::{Check, Loc, Located, MitsubaError, Warning};
 use std::path::{Path, PathBuf};
@@ -186,6 +187,12 @@ impl<'w> Reader<'w> {
             let mut value = self.substitute(a.value(), &at)?;
             if upgrade && a.name() == "name" {
                 value = camel_to_snake(&value);
+                let in_diffuse = node
+                    .parent_element()
+                    .is_some_and(|p| p.attribute("type") == Some("diffuse"));
+                if in_diffuse && value == "diffuse_reflectance" {
+                    value = "reflectance".into();
+                }
             }
             attrs.push(Attr {
                 name: a.name().to_string(),
