@@ -1,6 +1,8 @@
 //! Scene-file errors: each kind of mistake is reported at the right line and column with a
-//! message that says what is wrong; and every shipped scene file loads.
+//! message that says what is wrong; and every shipped scene file (TOML and Mitsuba XML)
+//! loads.
 
+use pt_core::mitsuba::load_mitsuba_file;
 use pt_core::scene_file::{SceneFileError, load_scene_file, parse_scene};
 use std::path::{Path, PathBuf};
 
@@ -294,16 +296,22 @@ fn every_scene_file_loads() {
     let mut loaded = 0;
     for entry in std::fs::read_dir(scenes_dir()).unwrap() {
         let path = entry.unwrap().path();
-        if path.extension().is_some_and(|e| e == "toml") {
-            let scene = load_scene_file(&path).unwrap_or_else(|e| panic!("{e}"));
-            assert!(!scene.prims.is_empty(), "{} is empty", path.display());
-            assert!(
-                scene.features.has_emitters(),
-                "{} has no light",
-                path.display()
-            );
-            loaded += 1;
-        }
+        let scene = if path.extension().is_some_and(|e| e == "toml") {
+            load_scene_file(&path).unwrap_or_else(|e| panic!("{e}"))
+        } else if path.extension().is_some_and(|e| e == "xml") {
+            load_mitsuba_file(&path, &[])
+                .unwrap_or_else(|e| panic!("{e}"))
+                .scene
+        } else {
+            continue;
+        };
+        assert!(!scene.prims.is_empty(), "{} is empty", path.display());
+        assert!(
+            scene.features.has_emitters(),
+            "{} has no light",
+            path.display()
+        );
+        loaded += 1;
     }
-    assert!(loaded >= 2, "found only {loaded} scene files");
+    assert!(loaded >= 3, "found only {loaded} scene files");
 }
