@@ -212,6 +212,10 @@ fn sensors_place_the_camera() {
     let expected = (2.0 * (2.0 * 15f64.to_radians().tan()).atan()).to_degrees() as f32;
     assert!((c.fov_deg - expected).abs() < 1e-4, "{}", c.fov_deg);
     assert_eq!((s.defaults.width, s.defaults.height), (200, 100));
+    // Without `up`, Mitsuba's choice: the first axis of its frame around the view direction.
+    let no_up = with_sensor("").replace(" up=\"0, 1, 0\"", "");
+    let c = load(&no_up).scene.camera;
+    assert!((c.up - Vec3::X).length() < 1e-6, "{}", c.up);
 }
 
 /// Films, filters and samplers give the suggested image, pixel filter and samples; without

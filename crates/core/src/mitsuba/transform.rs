@@ -79,7 +79,9 @@ fn step(op: &Element) -> Check<DMat4> {
             }
             let up = match op.attr("up") {
                 Some(_) => point("up")?,
-                None => dir.any_orthonormal_vector(),
+                // Mitsuba's choice: the first vector of its `coordinate_system(dir)` (Duff
+                // et al.'s frame, which glam's pair is).
+                None => dir.any_orthonormal_pair().0,
             };
             let left = up.cross(dir).normalize_or_zero();
             if left == DVec3::ZERO {
