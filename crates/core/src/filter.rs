@@ -7,6 +7,7 @@
 //! Built-in and TOML scenes use the [`Filter::Box`] filter (each sample inside its pixel);
 //! Mitsuba scenes choose theirs (Mitsuba's default is its windowed gaussian).
 
+use crate::sampler::Sampler;
 use glam::Vec2;
 
 /// A separable reconstruction filter `f(x) f(y)`, in pixels from the pixel's centre.
@@ -41,97 +42,95 @@ impl Filter {
     }
 
     /// The film position of a sample relative to its pixel's top-left corner, drawn from the
-    /// filter around the pixel's centre with the uniform numbers `u`. The box filter returns
-    /// `u` itself, so box-filtered images keep the film positions they always had.
+    /// filter around the pixel's centre with numbers from `sampler`. The box filter takes one
+    /// `next_2d` and returns it, so box-filtered images keep the film positions they always
+    /// had; the tent inverts its cumulative distribution; the gaussian draws a 2D normal
+    /// (Box-Muller) and keeps it with probability `f(x) f(y) / (g(x) g(y))`, which removes
+    /// the window's floor exactly (about 1.001 proposals per sample).
     #[inline]
-    pub fn sample(&self, u: Vec2) -> Vec2 {
-        match self {
-            Filter::Box => u,
-            _ => Vec2::splat(0.5) + Vec2::new(self.sample_1d(u.x), self.sample_1d(u.y)),
+    pub fn sample(&self, sampler: &mut Sampler) -> Vec2 {
+        match *self {
+            Filter::Box => sampler.next_2d(),
+            Filter::Tent { radius } => {
+                let u = sampler.next_2d();
+                Vec2::splat(0.5) + Vec2::new(tent(u.x, radius), tent(u.y, radius))
+            }
+            Filter::Gaussian { stddev } => Vec2::splat(0.5) + gaussian(stddev, sampler),
         }
     }
 
     /// Density of [`Filter::sample`]'s offset `d` from the pixel's centre:
     /// `f(d.x) f(d.y) / (integral f)^2`.
     pub fn pdf(&self, d: Vec2) -> f32 {
-        let mass = self.half_mass(f64::from(self.radius())) * 2.0;
+        let mass = self.half_mass() * 2.0;
         (self.eval(f64::from(d.x)) * self.eval(f64::from(d.y)) / (mass * mass)) as f32
     }
 
     /// The one-dimensional filter `f(x)`.
     fn eval(&self, x: f64) -> f64 {
-        let x = x.abs();
+        let (x, r) = (x.abs(), f64::from(self.radius()));
+        if x > r {
+            return 0.0;
+        }
         match *self {
-            Filter::Box => f64::from(u8::from(x <= 0.5)),
-            Filter::Tent { radius } => (1.0 - x / f64::from(radius)).max(0.0),
+            Filter::Box => 1.0,
+            Filter::Tent { .. } => 1.0 - x / r,
             Filter::Gaussian { stddev } => {
                 let g = |t: f64| (-t * t / (2.0 * f64::from(stddev).powi(2))).exp();
-                if x <= f64::from(self.radius()) {
-                    (g(x) - g(f64::from(self.radius()))).max(0.0)
-                } else {
-                    0.0
-                }
+                (g(x) - g(r)).max(0.0)
             }
         }
     }
 
-    /// `integral_0^y f(x) dx` for `0 <= y <= radius`.
-    fn half_mass(&self, y: f64) -> f64 {
+    /// `integral_0^radius f(x) dx`.
+    fn half_mass(&self) -> f64 {
+        let r = f64::from(self.radius());
         match *self {
-            Filter::Box => y.min(0.5),
-            Filter::Tent { radius } => y - y * y / (2.0 * f64::from(radius)),
+            Filter::Box => r,
+            Filter::Tent { .. } => r / 2.0,
             Filter::Gaussian { stddev } => {
                 let s = f64::from(stddev);
-                let floor = (-f64::from(self.radius()).powi(2) / (2.0 * s * s)).exp();
+                let floor = (-r * r / (2.0 * s * s)).exp();
                 s * (std::f64::consts::PI / 2.0).sqrt()
-                    * libm::erf(y / (s * std::f64::consts::SQRT_2))
-                    - floor * y
+                    * libm::erf(r / (s * std::f64::consts::SQRT_2))
+                    - floor * r
             }
         }
     }
+}
 
-    /// Inverts the filter's cumulative distribution at `u` in `[0, 1)`: an offset from the
-    /// pixel's centre in `[-radius, radius]`.
-    fn sample_1d(&self, u: f32) -> f32 {
-        let r = f64::from(self.radius());
-        let v = 2.0 * f64::from(u) - 1.0;
-        let target = v.abs() * self.half_mass(r);
-        let y = match *self {
-            Filter::Box => target,
-            // `y - y^2 / (2r) = target`, the root in `[0, r]`.
-            Filter::Tent { .. } => r - (r * r - 2.0 * r * target).max(0.0).sqrt(),
-            Filter::Gaussian { .. } => self.invert_half_mass(target, r),
-        };
-        (y.copysign(v) as f32).clamp(-self.radius(), self.radius())
-    }
+/// The tent's offset for the uniform number `u`: its cumulative distribution inverted,
+/// `x = r (1 - sqrt(1 - |2u - 1|))` on the side the sign of `2u - 1` chooses.
+fn tent(u: f32, radius: f32) -> f32 {
+    let v = 2.0 * u - 1.0;
+    (radius * (1.0 - (1.0 - v.abs()).max(0.0).sqrt())).copysign(v)
+}
 
-    /// The `y` in `[0, r]` with `half_mass(y) = target`: Newton's method on the increasing
-    /// `half_mass`, kept inside a shrinking bracket (bisection when a step leaves it).
-    fn invert_half_mass(&self, target: f64, r: f64) -> f64 {
-        let (mut lo, mut hi) = (0.0, r);
-        let mut y = target / self.eval(0.0).max(f64::MIN_POSITIVE);
-        for _ in 0..64 {
-            if !(lo..=hi).contains(&y) {
-                y = 0.5 * (lo + hi);
+/// Most proposals [`gaussian`] makes (each is kept with probability above 0.99 for
+/// Mitsuba's filter, so the bound is never reached in practice).
+const MAX_PROPOSALS: usize = 64;
+
+/// An offset from the windowed gaussian of standard deviation `stddev`: a 2D normal
+/// proposal `(x, y)`, kept if inside `[-r, r]^2` and with probability
+/// `(1 - g(r) / g(x)) (1 - g(r) / g(y))`.
+fn gaussian(stddev: f32, sampler: &mut Sampler) -> Vec2 {
+    let r = 4.0 * stddev;
+    // g(r) / g(x) = exp((x^2 - r^2) / (2 stddev^2)).
+    let inv_two_var = 1.0 / (2.0 * stddev * stddev);
+    for _ in 0..MAX_PROPOSALS {
+        let u = sampler.next_2d();
+        let radius = stddev * (-2.0 * (1.0 - u.x).ln()).sqrt();
+        let (sin, cos) = (std::f32::consts::TAU * u.y).sin_cos();
+        let d = Vec2::new(radius * cos, radius * sin);
+        let keep = sampler.next_1d();
+        if d.abs().max_element() <= r {
+            let floor = |x: f32| ((x * x - r * r) * inv_two_var).exp();
+            if keep < (1.0 - floor(d.x)) * (1.0 - floor(d.y)) {
+                return d;
             }
-            let err = self.half_mass(y) - target;
-            if err.abs() <= 1e-12 * r {
-                break;
-            }
-            if err > 0.0 {
-                hi = y;
-            } else {
-                lo = y;
-            }
-            let slope = self.eval(y);
-            y = if slope > 0.0 {
-                y - err / slope
-            } else {
-                0.5 * (lo + hi)
-            };
         }
-        y.clamp(0.0, r)
     }
+    Vec2::ZERO
 }
 
 #[cfg(test)]
@@ -144,37 +143,43 @@ mod tests {
         Filter::Gaussian { stddev: 0.5 },
     ];
 
-    /// The box filter leaves the uniform numbers as they are: box-filtered renders keep their
-    /// film positions bit for bit.
+    /// The box filter returns the sampler's next pair: box-filtered renders keep their film
+    /// positions bit for bit.
     #[test]
     fn box_keeps_the_film_position() {
-        for u in [Vec2::ZERO, Vec2::new(0.3, 0.999), Vec2::splat(0.5)] {
-            assert_eq!(Filter::Box.sample(u), u);
+        let (mut a, mut b) = (Sampler::new(1, 2, 3), Sampler::new(1, 2, 3));
+        for _ in 0..10 {
+            assert_eq!(Filter::Box.sample(&mut a), b.next_2d());
         }
     }
 
-    /// Sampling inverts the cumulative distribution: the fraction of the mass left of a
-    /// sampled offset is the uniform number it came from, and offsets stay in the support.
+    /// The tent's inverted cumulative distribution: the mass left of a sampled offset is the
+    /// uniform number it came from.
     #[test]
-    fn sampling_inverts_the_cumulative_distribution() {
-        for f in FILTERS {
-            let r = f64::from(f.radius());
-            let total = 2.0 * f.half_mass(r);
-            for k in 0..=100 {
-                let u = (k as f32 / 100.0).min(1.0 - f32::EPSILON);
-                let x = f64::from(f.sample_1d(u));
-                assert!(x.abs() <= r, "{f:?}: {x}");
-                let cdf = (total / 2.0 + f.half_mass(x.abs()).copysign(x)) / total;
-                assert!((cdf - f64::from(u)).abs() < 1e-6, "{f:?} u {u}: cdf {cdf}");
-            }
+    fn tent_inverts_its_cumulative_distribution() {
+        for k in 0..=100 {
+            let u = (k as f32 / 100.0).min(1.0 - f32::EPSILON);
+            let x = tent(u, 2.0);
+            let cdf = if x < 0.0 {
+                (2.0 + x).powi(2) / 8.0
+            } else {
+                1.0 - (2.0 - x).powi(2) / 8.0
+            };
+            assert!((cdf - u).abs() < 1e-5, "u {u}: cdf {cdf}");
         }
     }
 
-    /// The density integrates to 1 over the support (midpoint rule, 400 x 400).
+    /// Offsets stay inside the support, and the density integrates to 1 over it (midpoint
+    /// rule, 400 x 400).
     #[test]
-    fn density_integrates_to_one() {
+    fn density_integrates_to_one_over_the_support() {
         for f in FILTERS {
             let r = f.radius();
+            let mut s = Sampler::new(7, 0, 0);
+            for _ in 0..10_000 {
+                let d = f.sample(&mut s) - Vec2::splat(0.5);
+                assert!(d.abs().max_element() <= r, "{f:?}: {d}");
+            }
             let n = 400;
             let h = 2.0 * r / n as f32;
             let mut sum = 0.0f64;

@@ -184,7 +184,7 @@ impl Renderer {
                             for i in samples.clone() {
                                 let mut sampler = Sampler::new(s.seed, pixel_index, i as u64);
                                 let film_pos = Vec2::new(x as f32, y as f32)
-                                    + self.filter.sample(sampler.next_2d());
+                                    + self.filter.sample(&mut sampler);
                                 let ray = self.camera.ray(film_pos, sampler.next_2d());
                                 let l = li(&mut state, &ray, &mut sampler);
                                 if l.is_finite() {

@@ -31,7 +31,7 @@ fn p_value(name: &str, sampled: Filter, claimed: Filter, seed: u64) -> f64 {
         &chart,
         Setup::new((32, 32), N, seed),
         |s| {
-            let d = sampled.sample(s.next_2d()) - Vec2::splat(0.5);
+            let d = sampled.sample(s) - Vec2::splat(0.5);
             Some(Drawn::point(Vec3::new(d.x, d.y, 0.0)))
         },
         |x| claimed.pdf(Vec2::new(x.x, x.y)),
