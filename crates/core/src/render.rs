@@ -11,6 +11,7 @@
 use crate::camera::Camera;
 use crate::color::Rgb;
 use crate::film::{Film, PixelStats};
+use crate::filter::Filter;
 use crate::integrator::Integrator;
 use crate::ray::Ray;
 use crate::sampler::Sampler;
@@ -180,6 +181,7 @@ pub struct PassStats {
 pub struct Renderer {
     settings: RenderSettings,
     camera: Camera,
+    filter: Filter,
     tiles: Vec<(u32, u32)>,
     pool: rayon::ThreadPool,
 }
@@ -197,6 +199,7 @@ impl Renderer {
         Renderer {
             settings: *settings,
             camera: Camera::new(&scene.camera, s.width, s.height),
+            filter: scene.filter,
             tiles,
             pool: rayon::ThreadPoolBuilder::new()
                 .num_threads(s.threads)
@@ -249,7 +252,8 @@ impl Renderer {
                             let mut px = film_ref.pixels[pixel_index as usize];
                             for i in samples.clone() {
                                 let mut sampler = Sampler::new(s.seed, pixel_index, i as u64);
-                                let film_pos = Vec2::new(x as f32, y as f32) + sampler.next_2d();
+                                let film_pos = Vec2::new(x as f32, y as f32)
+                                    + self.filter.sample(&mut sampler);
                                 let ray = self.camera.ray(film_pos, sampler.next_2d());
                                 let l = li(&mut state, &ray, &mut sampler);
                                 if l.is_finite() {
@@ -428,6 +432,37 @@ mod tests {
         );
         assert!(r.stats.cpu_seconds > 0.0 && r.stats.wall_seconds > 0.0);
         assert_eq!(r.stats.seconds, r.stats.cpu_seconds);
+    }
+
+    /// A scene of nothing but an environment renders the environment: the empty BVH answers
+    /// every ray with a miss.
+    #[test]
+    fn a_scene_without_shapes_renders() {
+        use crate::camera::CameraDesc;
+        use crate::light::Environment;
+        let camera = CameraDesc {
+            from: glam::Vec3::ZERO,
+            to: glam::Vec3::NEG_Z,
+            up: glam::Vec3::Y,
+            fov_deg: 40.0,
+            lens_radius: 0.0,
+            focus_distance: 1.0,
+        };
+        let mut b = crate::SceneBuilder::new("sky", camera);
+        b.environment(Environment::Constant { le: Rgb::WHITE });
+        let scene = b.build();
+        let r = render(
+            &scene,
+            &DebugIntegrator { aov: Aov::Albedo },
+            &RenderSettings::new(4, 4, 2),
+            &|_| {},
+        );
+        assert!(r.film.pixels.iter().all(|p| p.mean() == [0.0; 3]));
+        assert!(
+            scene
+                .intersect(&crate::Ray::new(glam::Vec3::ZERO, glam::Vec3::X))
+                .is_none()
+        );
     }
 
     /// Tile states come back in tile order, one per tile.

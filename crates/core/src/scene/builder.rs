@@ -5,11 +5,12 @@ use crate::aabb::Aabb;
 use crate::bvh::Bvh;
 use crate::camera::CameraDesc;
 use crate::color::Rgb;
-use crate::light::{Environment, Light};
+use crate::filter::Filter;
+use crate::light::{Environment, Light, Spot};
 use crate::material::Material;
 use crate::mesh::TriangleMesh;
 use crate::shape::Shape;
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 /// An area light's emission, attached to a shape.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -31,10 +32,12 @@ pub struct SceneBuilder {
     prims: Vec<Primitive>,
     emissions: Vec<Option<Emission>>,
     vertex_normals: Vec<[Vec3; 3]>,
+    vertex_uvs: Vec<[Vec2; 3]>,
     materials: Vec<Material>,
     point_lights: Vec<Light>,
     environment: Option<Environment>,
     camera: CameraDesc,
+    filter: Filter,
     defaults: RenderDefaults,
 }
 
@@ -46,10 +49,12 @@ impl SceneBuilder {
             prims: Vec::new(),
             emissions: Vec::new(),
             vertex_normals: Vec::new(),
+            vertex_uvs: Vec::new(),
             materials: Vec::new(),
             point_lights: Vec::new(),
             environment: None,
             camera,
+            filter: Filter::Box,
             defaults: RenderDefaults::default(),
         }
     }
@@ -57,6 +62,12 @@ impl SceneBuilder {
     /// Sets the suggested render settings.
     pub fn defaults(&mut self, defaults: RenderDefaults) -> &mut Self {
         self.defaults = defaults;
+        self
+    }
+
+    /// Sets the pixel reconstruction filter (the box filter unless set).
+    pub fn filter(&mut self, filter: Filter) -> &mut Self {
+        self.filter = filter;
         self
     }
 
@@ -73,7 +84,7 @@ impl SceneBuilder {
         material: MaterialId,
         emission: Option<Emission>,
     ) -> &mut Self {
-        self.push(shape, material, emission, None)
+        self.push(shape, material, emission, None, None)
     }
 
     /// Adds every triangle of a mesh.
@@ -83,8 +94,8 @@ impl SceneBuilder {
         material: MaterialId,
         emission: Option<Emission>,
     ) -> &mut Self {
-        for (tri, normals) in mesh.triangles() {
-            self.push(tri, material, emission, normals);
+        for ((tri, normals), uvs) in mesh.triangles().zip(mesh.triangle_uvs()) {
+            self.push(tri, material, emission, normals, uvs);
         }
         self
     }
@@ -95,6 +106,12 @@ impl SceneBuilder {
             position,
             intensity,
         });
+        self
+    }
+
+    /// Adds a spot light.
+    pub fn spot_light(&mut self, spot: Spot) -> &mut Self {
+        self.point_lights.push(Light::Spot(spot));
         self
     }
 
@@ -110,6 +127,7 @@ impl SceneBuilder {
         material: MaterialId,
         emission: Option<Emission>,
         normals: Option<[Vec3; 3]>,
+        uvs: Option<[Vec2; 3]>,
     ) -> &mut Self {
         let normals = match normals {
             Some(n) => {
@@ -118,11 +136,19 @@ impl SceneBuilder {
             }
             None => NONE,
         };
+        let uvs = match uvs {
+            Some(t) => {
+                self.vertex_uvs.push(t);
+                self.vertex_uvs.len() as u32 - 1
+            }
+            None => NONE,
+        };
         self.prims.push(Primitive {
             shape,
             material: material.0,
             light: NONE,
             normals,
+            uvs,
         });
         self.emissions.push(emission.filter(|e| !e.le.is_black()));
         self
@@ -168,10 +194,12 @@ impl SceneBuilder {
             name: self.name,
             prims,
             vertex_normals: self.vertex_normals,
+            vertex_uvs: self.vertex_uvs,
             materials: self.materials,
             lights,
             environment,
             camera: self.camera,
+            filter: self.filter,
             defaults: self.defaults,
             features,
             bvh,

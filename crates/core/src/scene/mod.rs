@@ -9,8 +9,10 @@ use crate::aabb::Aabb;
 use crate::bvh::Bvh;
 use crate::camera::CameraDesc;
 use crate::color::Rgb;
+use crate::filter::Filter;
 use crate::light::{Environment, Light, LightPoint};
 use crate::material::{Bsdf, Material};
+use crate::params::depth_name;
 use crate::ray::{Ray, offset_origin};
 use crate::shape::{self, Shape};
 use crate::stats;
@@ -30,6 +32,8 @@ pub struct Primitive {
     pub light: u32,
     /// Index into the scene's vertex normals, or [`NONE`].
     pub normals: u32,
+    /// Index into the scene's vertex texture coordinates, or [`NONE`].
+    pub uvs: u32,
 }
 
 /// A ray-surface intersection with everything shading needs.
@@ -43,7 +47,8 @@ pub struct Hit {
     pub ng: Vec3,
     /// Unit shading normal, in the same hemisphere as `ng`.
     pub ns: Vec3,
-    /// Surface coordinates.
+    /// Surface coordinates: a mesh's texture coordinates where it has them, else the
+    /// shape's own parameterisation.
     pub uv: Vec2,
     /// Bound on the absolute floating-point error of `p`.
     pub error: f32,
@@ -90,7 +95,7 @@ impl Hit {
 pub struct SceneFeatures {
     /// Number of emitting primitives.
     pub area_lights: usize,
-    /// Number of point lights.
+    /// Number of point and spot lights (the delta lights).
     pub point_lights: usize,
     /// Whether an environment emits.
     pub environment: bool,
@@ -118,9 +123,12 @@ pub struct RenderDefaults {
     pub height: u32,
     /// Samples per pixel.
     pub spp: u32,
-    /// Maximum path depth (bounces), if the scene asks for one; otherwise each stage's
-    /// default applies.
+    /// Maximum path depth (bounces, [`UNLIMITED`](crate::params::UNLIMITED) for no cap), if the scene asks for one;
+    /// otherwise each stage's default applies.
     pub max_depth: Option<u32>,
+    /// The depth (bounces) from which Russian roulette may end paths, if the scene asks
+    /// (Mitsuba's `rr_depth`); suggested to stages as their `rr-min-depth`.
+    pub rr_min_depth: Option<u32>,
 }
 
 impl Default for RenderDefaults {
@@ -131,18 +139,19 @@ impl Default for RenderDefaults {
             height: 256,
             spp: 64,
             max_depth: None,
+            rr_min_depth: None,
         }
     }
 }
 
 impl RenderDefaults {
     /// The stage parameters the scene suggests values for (name, value), for
-    /// [`Params::parse`](crate::params::Params::parse).
+    /// [`Params::parse`](crate::params::Params::parse): `max-depth` (a number of bounces or
+    /// `unlimited`) and `rr-min-depth`. A stage without such a parameter ignores it.
     pub fn suggestions(&self) -> Vec<(&'static str, String)> {
-        self.max_depth
-            .map(|d| ("max-depth", d.to_string()))
-            .into_iter()
-            .collect()
+        let max_depth = self.max_depth.map(|d| ("max-depth", depth_name(d)));
+        let rr = self.rr_min_depth.map(|d| ("rr-min-depth", d.to_string()));
+        max_depth.into_iter().chain(rr).collect()
     }
 }
 
@@ -155,6 +164,8 @@ pub struct Scene {
     pub prims: Vec<Primitive>,
     /// Vertex normals of mesh triangles, referenced by [`Primitive::normals`].
     pub vertex_normals: Vec<[Vec3; 3]>,
+    /// Vertex texture coordinates of mesh triangles, referenced by [`Primitive::uvs`].
+    pub vertex_uvs: Vec<[Vec2; 3]>,
     /// Materials, referenced by [`Primitive::material`].
     pub materials: Vec<Material>,
     /// All lights; area lights reference their primitive.
@@ -163,6 +174,8 @@ pub struct Scene {
     pub environment: Option<usize>,
     /// Camera.
     pub camera: CameraDesc,
+    /// The pixel reconstruction filter the film positions are drawn from.
+    pub filter: Filter,
     /// Suggested render settings.
     pub defaults: RenderDefaults,
     /// Summary of contents.
@@ -225,12 +238,18 @@ impl Scene {
         if !ns.is_finite() || ns == Vec3::ZERO {
             ns = ng;
         }
+        let uv = if prim.uvs == NONE {
+            sp.uv
+        } else {
+            let [t0, t1, t2] = self.vertex_uvs[prim.uvs as usize];
+            t0 * (1.0 - h.uv.x - h.uv.y) + t1 * h.uv.x + t2 * h.uv.y
+        };
         Hit {
             t: h.t,
             p: sp.p,
             ng,
             ns,
-            uv: sp.uv,
+            uv,
             error: sp.error,
             prim: k as u32,
             material: prim.material,
@@ -286,5 +305,68 @@ impl Scene {
     /// Number of BVH nodes (for statistics).
     pub fn bvh_nodes(&self) -> usize {
         self.bvh.node_count()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{RenderDefaults, SceneBuilder};
+    use crate::camera::CameraDesc;
+    use crate::color::Rgb;
+    use crate::light::{LightSampling, Spot};
+    use crate::params::UNLIMITED;
+    use glam::{Vec2, Vec3};
+
+    /// A spot light is sampled like a point light within its cone (intensity times falloff
+    /// over distance squared, a delta sample) and gives nothing outside it.
+    #[test]
+    fn spot_lights_light_their_cone_only() {
+        let camera = CameraDesc {
+            from: Vec3::Z,
+            to: Vec3::ZERO,
+            up: Vec3::Y,
+            fov_deg: 40.0,
+            lens_radius: 0.0,
+            focus_distance: 1.0,
+        };
+        let mut b = SceneBuilder::new("spot", camera);
+        b.spot_light(Spot {
+            position: Vec3::new(0.0, 2.0, 0.0),
+            axis: Vec3::NEG_Y,
+            intensity: Rgb::splat(8.0),
+            cutoff: 0.5,
+            beam: 0.3,
+        });
+        let s = b.build();
+        assert!(s.lights[0].is_delta() && s.features.point_lights == 1);
+        let below = s
+            .sample_light(0, Vec3::ZERO, Vec2::ZERO, LightSampling::Area)
+            .expect("inside the beam");
+        assert!(below.delta && below.pdf == 1.0 && below.li == Rgb::splat(2.0));
+        assert!((below.wi - Vec3::Y).length() < 1e-6);
+        let outside = Vec3::new(2.0, 0.0, 0.0);
+        assert!(
+            s.sample_light(0, outside, Vec2::ZERO, LightSampling::Area)
+                .is_none()
+        );
+    }
+
+    /// An unlimited depth is suggested as `unlimited` (the number would be refused), and a
+    /// Russian-roulette depth as `rr-min-depth`.
+    #[test]
+    fn suggestions_name_depths_as_stages_take_them() {
+        let d = RenderDefaults {
+            max_depth: Some(UNLIMITED),
+            rr_min_depth: Some(4),
+            ..RenderDefaults::default()
+        };
+        assert_eq!(
+            d.suggestions(),
+            [
+                ("max-depth", "unlimited".to_string()),
+                ("rr-min-depth", "4".to_string())
+            ]
+        );
+        assert!(RenderDefaults::default().suggestions().is_empty());
     }
 }

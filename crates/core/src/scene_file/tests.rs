@@ -223,3 +223,71 @@ proptest! {
         let _ = parse_scene(&source, "n.toml", scenes_dir());
     }
 }
+
+/// `type = "envmap"` reads an EXR or Radiance HDR file beside the scene, scales and rotates
+/// it; a missing file is an error at `file`.
+#[test]
+fn envmap_lights_load_exr_and_hdr() {
+    use crate::image_io::RgbImage;
+    let dir = tempfile::tempdir().unwrap();
+    // 4 x 2: the top row bright, the bottom dark.
+    let data: Vec<f32> = (0..8)
+        .flat_map(|k| [if k < 4 { 2.0 } else { 0.5 }; 3])
+        .collect();
+    RgbImage {
+        width: 4,
+        height: 2,
+        data: data.clone(),
+    }
+    .write(&dir.path().join("sky.exr"), 0.0)
+    .unwrap();
+    let hdr = image::Rgb32FImage::from_raw(4, 2, data).unwrap();
+    hdr.save(dir.path().join("sky.hdr")).unwrap();
+    for file in ["sky.exr", "sky.hdr"] {
+        let source = format!(
+            "[camera]\nfrom = [0, 0, 5]\nto = [0, 0, 0]\nfov = 40\n\
+             [[lights]]\ntype = \"envmap\"\nfile = \"{file}\"\nscale = 3\n\
+             rotate = {{ axis = [1, 0, 0], degrees = 180 }}\n"
+        );
+        let s = parse_scene(&source, "env.toml", dir.path()).unwrap();
+        let env = s.environment().expect("an environment");
+        assert!(matches!(env, Environment::Map(_)));
+        // Turned upside down: the bright half is below.
+        assert!((env.le(Vec3::NEG_Y).0.x - 6.0).abs() < 1e-2, "{file}");
+        assert!((env.le(Vec3::Y).0.x - 1.5).abs() < 1e-2, "{file}");
+    }
+    let missing = "[camera]\nfrom = [0, 0, 5]\nto = [0, 0, 0]\nfov = 40\n\
+                   [[lights]]\ntype = \"envmap\"\nfile = \"none.exr\"\n";
+    let e = parse_scene(missing, "env.toml", dir.path()).err().unwrap();
+    assert!(
+        e.to_string()
+            .starts_with("env.toml:7:8: cannot read environment map"),
+        "{e}"
+    );
+}
+
+/// A mesh file ending in `.ply` is read as PLY; its texture coordinates are the hits' `uv`.
+#[test]
+fn ply_meshes_load_beside_obj() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("quad.ply"),
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n\
+         property float z\nproperty float u\nproperty float v\nelement face 1\n\
+         property list uchar int vertex_indices\nend_header\n\
+         0 0 0 0 0\n1 0 0 2 0\n1 1 0 2 3\n0 1 0 0 3\n4 0 1 2 3\n",
+    )
+    .unwrap();
+    let source = "[camera]\nfrom = [0, 0, 5]\nto = [0, 0, 0]\nfov = 40\n\
+                  [materials.m]\ntype = \"diffuse\"\nalbedo = [0.5, 0.5, 0.5]\n\
+                  [[shapes]]\ntype = \"mesh\"\nfile = \"quad.ply\"\nmaterial = \"m\"\n";
+    let s = parse_scene(source, "ply.toml", dir.path()).unwrap();
+    assert_eq!(s.prims.len(), 2);
+    let ray = crate::Ray::new(Vec3::new(0.25, 0.5, 5.0), Vec3::NEG_Z);
+    let hit = s.intersect(&ray).expect("the quad");
+    assert!(
+        (hit.uv - glam::Vec2::new(0.5, 1.5)).length() < 1e-5,
+        "{}",
+        hit.uv
+    );
+}
