@@ -21,15 +21,14 @@ stage NAME *ARGS:
 figures STAGE *ARGS:
     cargo run --release -- figures {{STAGE}} {{ARGS}}
 
-# One stage's tests, e.g. after an exercise: `just check mc-estimator`.  (cargo test -p STAGE; mc-estimator also: cargo test -p pt-core --lib -- sampling material; recursive-pt and iterative-pt also: cargo test -p pt-tests --test known_answers --test agreement)
+# One stage's tests after its lecture's exercises: `just check mc-estimator`. The stage's crate, then the shared suites for the stages up to it (needs no later lecture's exercise).  (cargo test -p STAGE; PT_CHECK_UP_TO=STAGE cargo test -p pt-tests --test known_answers --test agreement --test determinism --test energy)
 check STAGE:
     cargo test -p {{STAGE}}
-    if [ "{{STAGE}}" = mc-estimator ]; then cargo test -p pt-core --lib -- sampling material; fi
-    if [ "{{STAGE}}" = recursive-pt ] || [ "{{STAGE}}" = iterative-pt ]; then cargo test -p pt-tests --test known_answers --test agreement; fi
+    PT_CHECK_UP_TO={{STAGE}} cargo test -p pt-tests --test known_answers --test agreement --test determinism --test energy
 
-# The student tree in ../pt-student: every exercise body replaced by todo!.  (cargo run -p xtask -- student ../pt-student)
-student:
-    cargo run -p xtask -- student ../pt-student
+# The student tree in ../pt-student: every exercise body replaced by todo! (`--solved-up-to N` keeps those of lectures 1..N).  (cargo run -p xtask -- student ../pt-student [--solved-up-to N])
+student *ARGS:
+    cargo run -p xtask -- student ../pt-student {{ARGS}}
 
 # Rewrite the code blocks of lectures/*.md from the anchored source.  (cargo run -p xtask -- lectures)
 lectures:
@@ -73,13 +72,13 @@ exercise-whitted-depth:
 
 # ---- Lectures 3 and 4: recursive-pt and iterative-pt ----
 
-# Lecture 3, predict then measure: Kajiya against direct + indirect on cornell at 64 spp: RMSE and seconds against a reference.  (pt render ... --out out/exercises/...; pt compare A REF)
+# Lecture 3, predict then measure: Kajiya against direct + indirect on cornell at 64 spp: RMSE and seconds against a reference (direct + indirect at 1024 spp, seed 1).  (pt render ... --out out/exercises/...; pt compare A REF)
 exercise-kajiya:
     #!/usr/bin/env bash
     set -euo pipefail
     mkdir -p out/exercises
     size="--scene cornell --width 128 --height 128 --max-depth 8"
-    cargo run --release -q -- render --stage iterative-pt $size --spp 1024 --seed 1 --out out/exercises/cornell-reference.pfm
+    cargo run --release -q -- render --stage recursive-pt --integrator direct-indirect $size --spp 1024 --seed 1 --out out/exercises/cornell-reference.pfm
     for i in kajiya direct-indirect; do
         cargo run --release -q -- render --stage recursive-pt --integrator $i $size --spp 64 --out out/exercises/cornell-$i.pfm
         echo "$i against the reference:"

@@ -1,6 +1,8 @@
 //! Cross-stage agreement: where two stages have the same expected image, their renders agree
 //! statistically (per-pixel Z-tests at alpha = 0.01, and image means within 4 standard
-//! errors). Every render goes through the stages' entries, as `pt render` does.
+//! errors). Every render goes through the stages' entries, as `pt render` does. A comparison
+//! runs only when both its stages are checked ([`pt_tests::checks`]), so `just check
+//! recursive-pt` needs nothing of stage 4.
 //!
 //! With alpha = 0.01 a correct pair accepts 99% of pixel channels on average; requiring 97%
 //! over >= 3072 channels fails a correct pair with probability below 1e-6 (binomial tail).
@@ -14,6 +16,9 @@ use pt_tests::render_stage;
 /// agree with the MIS estimator (a different estimator of the same image).
 #[test]
 fn whitted_agrees_with_direct_lighting_without_specular_surfaces() {
+    if !pt_tests::checks("whitted") {
+        return;
+    }
     for scene in [
         builtin::cornell(),
         builtin::plane_light(),
@@ -30,10 +35,10 @@ fn whitted_agrees_with_direct_lighting_without_specular_surfaces() {
 }
 
 /// Stages 3 and 4 on `cornell` at equal max depth (5): Kajiya, direct + indirect, iterative
-/// NEE-only and iterative MIS against a shared reference (iterative MIS, 8192 spp, another
-/// seed). Per-pixel Z-test with Sidak correction over the 24x24x3 pixel channels
-/// (alpha = 0.01 overall: critical |z| = 4.53); pass when at least 99% of channels accept;
-/// image means within 4 standard errors.
+/// NEE-only and iterative MIS against a shared reference (stage 3's direct + indirect, 8192
+/// spp, another seed), each stage only when it is checked. Per-pixel Z-test with Sidak
+/// correction over the 24x24x3 pixel channels (alpha = 0.01 overall: critical |z| = 4.53);
+/// pass when at least 99% of channels accept; image means within 4 standard errors.
 ///
 /// Kajiya gets 8192 spp: where the box is lit only indirectly its estimate is dominated by
 /// rare paths that happen to hit the small light, and at 2048 spp the sample variance misses
@@ -41,6 +46,9 @@ fn whitted_agrees_with_direct_lighting_without_specular_surfaces() {
 /// pixels match the reference).
 #[test]
 fn path_tracers_agree_on_cornell() {
+    if !pt_tests::checks("recursive-pt") {
+        return;
+    }
     let scene = builtin::cornell();
     let (w, h) = (24, 24);
     let reference_settings = RenderSettings {
@@ -48,8 +56,8 @@ fn path_tracers_agree_on_cornell() {
         ..RenderSettings::new(w, h, 8192)
     };
     let reference = render_stage(
-        "iterative-pt",
-        "--sampling mis --max-depth 5",
+        "recursive-pt",
+        "--integrator direct-indirect --max-depth 5",
         &scene,
         &reference_settings,
     );
@@ -61,6 +69,9 @@ fn path_tracers_agree_on_cornell() {
         ("iterative-pt", "--sampling mis", 512),
     ];
     for (stage, options, spp) in candidates {
+        if !pt_tests::checks(stage) {
+            continue;
+        }
         let options = format!("{options} --max-depth 5");
         let r = render_stage(stage, &options, &scene, &RenderSettings::new(w, h, spp));
         let ag = agreement_at(&r.film, &reference.film, critical_z);

@@ -60,14 +60,22 @@ fn different_seeds_give_different_images() {
     assert_ne!(a.film, b.film);
 }
 
-/// Every variant of every stage the command line knows renders bit-identical images on one
-/// and on two threads (on `cornell-spheres`, which has mirrors, glass and diffuse walls, and
-/// on `env-sun` for the environment strategies), with the same ray counts.
+/// Every variant of every checked stage ([`pt_tests::checked_stages`]) renders
+/// bit-identical images on one and on two threads (on `cornell-spheres`, which has mirrors,
+/// glass and diffuse walls, and on `env-sun` for the environment strategies), with the same
+/// ray counts. Sampling glass calls `refract`, lecture 2's exercise: until whitted is
+/// checked, `cornell` stands in for `cornell-spheres`.
 #[test]
 fn every_stage_is_deterministic_across_thread_counts() {
-    let scenes = [builtin::cornell_spheres(), builtin::env_sun()];
+    let with_specular = if pt_tests::checks("whitted") {
+        builtin::cornell_spheres()
+    } else {
+        builtin::cornell()
+    };
+    let scenes = [with_specular, builtin::env_sun()];
+    let stages = pt_tests::checked_stages();
     let mut compared = 0;
-    for entry in pt_cli::stages::STAGES {
+    for entry in stages {
         for options in entry.stage.variants {
             for scene in &scenes {
                 let settings = |threads| RenderSettings {
@@ -89,9 +97,6 @@ fn every_stage_is_deterministic_across_thread_counts() {
             }
         }
     }
-    let variants: usize = pt_cli::stages::STAGES
-        .iter()
-        .map(|e| e.stage.variants.len())
-        .sum();
+    let variants: usize = stages.iter().map(|e| e.stage.variants.len()).sum();
     assert!(compared >= variants, "only {compared} renders compared");
 }

@@ -1,4 +1,5 @@
-//! Energy conservation of every stage that solves the rendering equation, in every variant:
+//! Energy conservation of every checked stage ([`pt_tests::checked_stages`]) that solves the
+//! rendering equation, in every variant:
 //! random scenes of spheres and boxes with random
 //! materials of albedo <= 1 inside a constant environment of radiance 1 and no other light.
 //! Nothing emits more than the environment, so no pixel may exceed 1 — tested as: no pixel
@@ -67,7 +68,7 @@ proptest! {
         }
         b.environment(Environment::Constant { le: Rgb::WHITE });
         let scene = b.build();
-        for entry in pt_cli::stages::STAGES.iter().filter(|e| e.stage.transport == Transport::Full) {
+        for entry in pt_tests::checked_stages().iter().filter(|e| e.stage.transport == Transport::Full) {
             for options in entry.stage.variants {
                 let options = format!("{options} --max-depth 8");
                 let r = render_stage(entry.stage.name, &options, &scene, &RenderSettings::new(8, 8, 64));

@@ -1,7 +1,7 @@
-//! The shared known-answer suite: every stage the command line knows, in every variant it
-//! lists, on scenes whose answer is known in closed form. A stage's [`Transport`] says which
-//! answers apply to it, so a later stage keeps passing what earlier ones passed without a
-//! line here.
+//! The shared known-answer suite: every stage the command line knows (up to the one
+//! `PT_CHECK_UP_TO` names, see [`pt_tests::checked_stages`]), in every variant it lists, on
+//! scenes whose answer is known in closed form. A stage's [`Transport`] says which answers
+//! apply to it, so a later stage keeps passing what earlier ones passed without a line here.
 //!
 //! Each check renders a small image through the stage's technique (as `pt render` does) and
 //! compares the mean of its pixel means with the answer. Tolerance: within 4 standard errors
@@ -14,22 +14,26 @@ use pt_core::render::RenderSettings;
 use pt_core::technique::{StageError, Technique, Transport};
 use pt_testkit::known;
 
-/// Runs `check` on the technique of every variant of every stage whose transport is in
-/// `transports`, with `--max-depth depth` where the stage takes a depth. Variants that
-/// refuse the scene (an environment-only strategy without an environment) are skipped; at
-/// least one technique must run.
+/// Runs `check` on the technique of every variant of every checked stage whose transport is
+/// in `transports`, with `--max-depth depth` where the stage takes a depth. Variants that
+/// refuse the scene (an environment-only strategy without an environment) are skipped; if
+/// any checked stage has one of the transports, at least one technique must run.
 fn for_every_technique(
     scene: &Scene,
     depth: u32,
     transports: &[Transport],
     mut check: impl FnMut(&str, &mut dyn Technique),
 ) {
+    let stages: Vec<_> = pt_tests::checked_stages()
+        .iter()
+        .map(|e| &e.stage)
+        .filter(|s| transports.contains(&s.transport))
+        .collect();
+    if stages.is_empty() {
+        return; // a later stage's check runs these answers
+    }
     let mut ran = 0;
-    for entry in pt_cli::stages::STAGES {
-        let stage = &entry.stage;
-        if !transports.contains(&stage.transport) {
-            continue;
-        }
+    for stage in stages {
         for options in stage.variants {
             let options = if stage.takes("max-depth") {
                 format!("{options} --max-depth {depth}")
@@ -133,19 +137,21 @@ fn mirror_and_glass_spheres_in_a_furnace_show_the_environment() {
     for_every_technique(&mirror, d, &specular, |what, t| {
         check_mean(t, &mirror, (4, 4, 64, 3), known::MIRROR_REFLECTANCE, what);
     });
-    let mut camera_only = pt_tests::technique(
-        "recursive-pt",
-        "--integrator direct-indirect --emission camera-only --max-depth 50",
-        &mirror,
-    )
-    .expect("a valid stage 3 variant");
-    check_mean(
-        camera_only.as_mut(),
-        &mirror,
-        (4, 4, 64, 3),
-        0.0,
-        "camera-only",
-    );
+    if pt_tests::checks("recursive-pt") {
+        let mut camera_only = pt_tests::technique(
+            "recursive-pt",
+            "--integrator direct-indirect --emission camera-only --max-depth 50",
+            &mirror,
+        )
+        .expect("a valid stage 3 variant");
+        check_mean(
+            camera_only.as_mut(),
+            &mirror,
+            (4, 4, 64, 3),
+            0.0,
+            "camera-only",
+        );
+    }
 
     let glass = known::glass_furnace();
     for_every_technique(&glass, d, &[Transport::Full], |what, t| {

@@ -1,7 +1,8 @@
-//! The student tree (`cargo run -p xtask -- student DIR`), made in memory: every exercise
-//! marker pair in the sources is well formed, each exercise is set by exactly one lecture,
-//! and the stripped sources hold a `todo!` for each exercise while their anchors still
-//! resolve. The student tree is not compiled here (too slow for the test suite).
+//! The student tree (`cargo run -p xtask -- student DIR [--solved-up-to N]`), made in memory:
+//! every exercise marker pair in the sources is well formed, each exercise is set by exactly
+//! one lecture, the stripped sources hold a `todo!` for each exercise while their anchors
+//! still resolve, and solving every lecture gives the workspace back. The student tree is not
+//! compiled here (too slow for the test suite).
 
 use std::collections::BTreeSet;
 use xtask::{lectures, markers, student};
@@ -31,7 +32,18 @@ fn every_exercise_becomes_a_todo_that_points_to_its_lecture() {
         "the exercises marked in the sources and those the lectures set differ"
     );
 
-    let changed = student::transform(&texts).expect("the student tree can be made");
+    let changed = student::transform(&texts, 0).expect("the student tree can be made");
+    let last_lecture = lecture_of
+        .values()
+        .map(|l| student::lecture_number(l).expect("lectures are numbered"))
+        .max()
+        .expect("some lecture sets an exercise");
+    let solved = student::transform(&texts, last_lecture).expect("the solved tree can be made");
+    assert!(
+        solved.is_empty(),
+        "solving lectures 1 to {last_lecture} changes {:?}",
+        solved.keys().collect::<Vec<_>>()
+    );
     for name in &in_sources {
         let todo = format!("todo!(\"exercise {name}: see {}\")", lecture_of[name]);
         let holders: Vec<_> = changed.values().filter(|t| t.contains(&todo)).collect();
@@ -44,7 +56,8 @@ fn every_exercise_becomes_a_todo_that_points_to_its_lecture() {
                 markers::anchor(text, &anchor)
                     .unwrap_or_else(|e| panic!("{}: anchor {anchor}: {e}", path.display()));
             }
-            let again = markers::strip_exercises(text, |n| lecture_of.get(n).cloned()).unwrap();
+            let again =
+                markers::strip_exercises(text, |n| lecture_of.get(n).cloned(), |_| false).unwrap();
             assert_eq!(
                 &again,
                 text,
@@ -63,3 +76,4 @@ fn every_exercise_becomes_a_todo_that_points_to_its_lecture() {
         }
     }
 }
+

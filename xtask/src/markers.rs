@@ -201,12 +201,13 @@ fn enclosing_parameters(lines: &[&str], at: usize) -> Result<Vec<String>, Marker
 }
 
 /// `source` with the lines of every exercise replaced by a `todo!` that points to the
-/// exercise's lecture (`lecture(name)`), keeping the markers (so the result is a fixed
-/// point). A `let _ = (params);` line keeps the unfinished function free of
-/// unused-variable warnings.
+/// exercise's lecture (`lecture(name)`), except those `keep(name)` keeps as they are,
+/// keeping the markers (so the result is a fixed point). A `let _ = (params);` line keeps
+/// the unfinished function free of unused-variable warnings.
 pub fn strip_exercises(
     source: &str,
     lecture: impl Fn(&str) -> Option<String>,
+    keep: impl Fn(&str) -> bool,
 ) -> Result<String, MarkerError> {
     let lines: Vec<&str> = source.lines().collect();
     let mut out = String::with_capacity(source.len());
@@ -218,6 +219,9 @@ pub fn strip_exercises(
                 format!("no lecture sets exercise '{}'", ex.name),
             )
         })?;
+        if keep(&ex.name) {
+            continue;
+        }
         for l in &lines[next..=ex.start] {
             out.push_str(l);
             out.push('\n');
@@ -296,7 +300,7 @@ impl Thing {
     #[test]
     fn exercises_become_todos_that_name_their_lecture() {
         let lecture = |name: &str| Some(format!("lectures/{name}.md"));
-        let student = strip_exercises(&source(), lecture).unwrap();
+        let student = strip_exercises(&source(), lecture, |_| false).unwrap();
         assert!(student.contains(
             "    // EXERCISE: warp\n    let _ = (u, k);\n    todo!(\"exercise warp: see lectures/warp.md\")\n    // EXERCISE_END\n}"
         ));
@@ -305,14 +309,21 @@ impl Thing {
         ));
         assert!(!student.contains("u.x * k") && !student.contains("self.x"));
         assert_eq!(
-            strip_exercises(&student, lecture).unwrap(),
+            strip_exercises(&student, lecture, |_| false).unwrap(),
             student,
             "a fixed point"
         );
         assert!(anchor(&student, "warp").unwrap().contains("todo!"));
         assert!(
-            strip_exercises(&source(), |_| None).is_err(),
-            "every exercise has a lecture"
+            strip_exercises(&source(), |_| None, |_| true).is_err(),
+            "every exercise has a lecture, kept or not"
+        );
+        let solved = strip_exercises(&source(), lecture, |name| name == "method").unwrap();
+        assert!(solved.contains("todo!(\"exercise warp") && solved.contains("        self.x\n"));
+        assert_eq!(
+            strip_exercises(&source(), lecture, |_| true).unwrap(),
+            source(),
+            "keeping every exercise gives the source back"
         );
     }
 

@@ -1,6 +1,6 @@
 //! The student tree: a copy of the workspace with every exercise body replaced by `todo!`
-//! and the lectures' includes regenerated from the stripped sources (so they do not give
-//! the answers away).
+//! (or only those of the lectures after a given one) and the lectures' includes regenerated
+//! from the stripped sources (so they do not give the answers away).
 
 use crate::{lectures, markers};
 use std::collections::BTreeMap;
@@ -98,11 +98,28 @@ fn slash_path(path: &Path) -> String {
         .join("/")
 }
 
+/// The number of a lecture, `NN` in `lectures/NN-<stage>.md`.
+pub fn lecture_number(lecture: &str) -> Result<u32, String> {
+    let name = lecture.rsplit('/').next().unwrap_or(lecture);
+    let digits: String = name.chars().take_while(char::is_ascii_digit).collect();
+    digits
+        .parse()
+        .map_err(|_| format!("{lecture}: a lecture's file name starts with its number, NN-"))
+}
+
 /// The student versions of the text files `files` (path relative to the root -> text):
-/// sources with exercises stripped, lectures with includes regenerated from them. Files
-/// that change are returned; the others are copied as they are.
-pub fn transform(files: &BTreeMap<PathBuf, String>) -> Result<BTreeMap<PathBuf, String>, String> {
+/// sources with the exercises stripped, but for those set by lectures 1 to `solved_up_to`
+/// (0 strips every one), and lectures with includes regenerated from them. Files that
+/// change are returned; the others are copied as they are.
+pub fn transform(
+    files: &BTreeMap<PathBuf, String>,
+    solved_up_to: u32,
+) -> Result<BTreeMap<PathBuf, String>, String> {
     let lecture_of = exercise_lectures(files)?;
+    let mut solved = BTreeMap::new();
+    for (name, lecture) in &lecture_of {
+        solved.insert(name.as_str(), lecture_number(lecture)? <= solved_up_to);
+    }
     let mut changed = BTreeMap::new();
     for (path, text) in files {
         let is_source = path.extension().is_some_and(|e| e == "rs");
@@ -111,9 +128,15 @@ pub fn transform(files: &BTreeMap<PathBuf, String>) -> Result<BTreeMap<PathBuf, 
                 .map_err(|e| at(path, e))?
                 .is_empty()
         {
-            let student = markers::strip_exercises(text, |name| lecture_of.get(name).cloned())
-                .map_err(|e| at(path, e))?;
-            changed.insert(path.clone(), student);
+            let student = markers::strip_exercises(
+                text,
+                |name| lecture_of.get(name).cloned(),
+                |name| solved.get(name).copied().unwrap_or(false),
+            )
+            .map_err(|e| at(path, e))?;
+            if student != *text {
+                changed.insert(path.clone(), student);
+            }
         }
     }
     for (path, text) in files.iter().filter(|(p, _)| is_lecture(p)) {
@@ -150,8 +173,13 @@ pub fn read_texts(root: &Path, files: &[PathBuf]) -> Result<BTreeMap<PathBuf, St
 }
 
 /// Writes the student tree of `root` into `dest`, which must be empty or absent and lie
-/// outside `root`. Returns the number of files written and of files changed.
-pub fn write_student_tree(root: &Path, dest: &Path) -> Result<(usize, usize), String> {
+/// outside `root`, with the exercises of lectures 1 to `solved_up_to` left solved (see
+/// [`transform`]). Returns the number of files written and of files changed.
+pub fn write_student_tree(
+    root: &Path,
+    dest: &Path,
+    solved_up_to: u32,
+) -> Result<(usize, usize), String> {
     let io = |p: &Path, e: std::io::Error| format!("{}: {e}", p.display());
     if dest.exists() {
         let mut entries = std::fs::read_dir(dest).map_err(|e| io(dest, e))?;
@@ -166,7 +194,7 @@ pub fn write_student_tree(root: &Path, dest: &Path) -> Result<(usize, usize), St
         return Err(format!("{} lies inside the workspace", dest.display()));
     }
     let files = tree_files(root)?;
-    let changed = transform(&read_texts(root, &files)?)?;
+    let changed = transform(&read_texts(root, &files)?, solved_up_to)?;
     for f in &files {
         let target = dest.join(f);
         if let Some(parent) = target.parent() {
@@ -202,7 +230,7 @@ mod tests {
 
     #[test]
     fn sources_and_lectures_lose_the_answers() {
-        let changed = transform(&tree()).unwrap();
+        let changed = transform(&tree(), 0).unwrap();
         assert_eq!(changed.len(), 2);
         let todo = "todo!(\"exercise f: see lectures/01-a.md\")";
         assert!(changed[Path::new("src/a.rs")].contains(todo));
@@ -211,15 +239,42 @@ mod tests {
     }
 
     #[test]
+    fn solved_lectures_keep_their_answers() {
+        let mut t = tree();
+        t.insert(
+            PathBuf::from("src/b.rs"),
+            "fn g() -> u8 {\n    // EXERCISE: g\n    7\n    // EXERCISE_END\n}\n".into(),
+        );
+        t.insert(
+            PathBuf::from("lectures/02-b.md"),
+            "<!-- exercise: g -->\n".into(),
+        );
+        let first = transform(&t, 1).unwrap();
+        assert!(
+            !first.contains_key(Path::new("src/a.rs")),
+            "lecture 1 is solved"
+        );
+        assert!(
+            first[Path::new("src/b.rs")].contains("todo!(\"exercise g: see lectures/02-b.md\")")
+        );
+        assert!(
+            transform(&t, 2).unwrap().is_empty(),
+            "every lecture is solved"
+        );
+        assert_eq!(lecture_number("lectures/02-b.md"), Ok(2));
+        assert!(lecture_number("lectures/b.md").is_err());
+    }
+
+    #[test]
     fn an_exercise_without_a_lecture_or_with_two_is_an_error() {
         let mut t = tree();
         t.remove(Path::new("lectures/01-a.md"));
-        assert!(transform(&t).unwrap_err().contains("no lecture"));
+        assert!(transform(&t, 0).unwrap_err().contains("no lecture"));
         let mut t = tree();
         t.insert(
             PathBuf::from("lectures/02-b.md"),
             "<!-- exercise: f -->\n".into(),
         );
-        assert!(transform(&t).unwrap_err().contains("set by"));
+        assert!(transform(&t, 0).unwrap_err().contains("set by"));
     }
 }

@@ -342,59 +342,6 @@ impl Bsdf {
 mod tests {
     use super::*;
     use crate::sampler::Sampler;
-    use proptest::prelude::*;
-
-    fn unit(x: f32, y: f32, z: f32) -> Option<Vec3> {
-        let v = Vec3::new(x, y, z);
-        (v.length() > 1e-3).then(|| v.normalize())
-    }
-
-    fn materials(alpha: f32) -> [Material; 5] {
-        [
-            Material::diffuse(Rgb::splat(0.7)),
-            Material::Diffuse {
-                albedo: Texture::Constant(Rgb::splat(0.9)),
-                two_sided: true,
-            },
-            Material::Mirror {
-                reflectance: Rgb::splat(0.9),
-            },
-            Material::Dielectric { eta: 1.5 },
-            Material::aluminium(alpha),
-        ]
-    }
-
-    proptest! {
-        #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
-
-        /// For random normals, `wo` and roughness: sampled directions lie in the hemisphere
-        /// the lobe allows, pdfs are finite and non-negative, and the weight is finite.
-        #[test]
-        fn samples_are_well_formed(
-            n in (-1.0f32..1.0, -1.0f32..1.0, -1.0f32..1.0),
-            wo in (-1.0f32..1.0, -1.0f32..1.0, -1.0f32..1.0),
-            alpha in 1e-3f32..1.0,
-            u in (0.0f32..1.0, 0.0f32..1.0, 0.0f32..1.0),
-        ) {
-            let (Some(n), Some(wo)) = (unit(n.0, n.1, n.2), unit(wo.0, wo.1, wo.2)) else {
-                return Ok(());
-            };
-            for m in materials(alpha) {
-                let bsdf = m.bsdf(n, Vec2::ZERO);
-                let Some(s) = bsdf.sample(wo, u.0, Vec2::new(u.1, u.2)) else { continue };
-                prop_assert!(s.weight.is_finite() && s.pdf.is_finite() && s.pdf >= 0.0, "{m:?}: {s:?}");
-                prop_assert!((s.wi.length() - 1.0).abs() < 1e-4);
-                let (co, ci) = (wo.dot(n), s.wi.dot(n));
-                let transmitted = co * ci < 0.0;
-                prop_assert!(!transmitted || m.has_transmission(), "{m:?} transmitted");
-                if !m.is_delta() {
-                    let pdf = bsdf.pdf(wo, s.wi);
-                    prop_assert!(pdf.is_finite() && pdf >= 0.0);
-                    prop_assert!((pdf - s.pdf).abs() <= 1e-3 * s.pdf.max(1.0), "{m:?}: {pdf} vs {}", s.pdf);
-                }
-            }
-        }
-    }
 
     /// Directional albedo of the GGX conductor `integral fr cos dwi`, estimated by 4096 BSDF
     /// samples, never exceeds 1.01 (energy is not created), for roughness from smooth to

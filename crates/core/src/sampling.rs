@@ -155,6 +155,8 @@ mod tests {
     use proptest::prelude::*;
 
     proptest! {
+        /// Every warp but lecture 1's exercise (`square_to_cosine_hemisphere`, checked by
+        /// mc-estimator's tests) lands on its domain.
         #[test]
         fn warps_land_on_their_domains(x in 0.0f32..1.0, y in 0.0f32..1.0, c in -0.99f32..0.999) {
             let u = Vec2::new(x, y);
@@ -162,8 +164,6 @@ mod tests {
             prop_assert!((square_to_uniform_sphere(u).length() - 1.0).abs() < 1e-5);
             let h = square_to_uniform_hemisphere(u);
             prop_assert!((h.length() - 1.0).abs() < 1e-5 && h.z >= 0.0);
-            let w = square_to_cosine_hemisphere(u);
-            prop_assert!((w.length() - 1.0).abs() < 1e-5 && w.z >= 0.0);
             let k = square_to_uniform_cone(u, c);
             prop_assert!((k.length() - 1.0).abs() < 1e-5 && k.z >= c - 1e-5);
             let b = square_to_uniform_triangle(u);

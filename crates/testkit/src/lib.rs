@@ -2,6 +2,7 @@
 //! (and the sampling routines a later stage adds) is tested by one harness, not by copies.
 //!
 //! - [`chi2`]: chi-square goodness-of-fit tests of sampling routines against their densities.
+//! - [`bsdf`]: the well-formedness of BSDF samples, for property tests of every material.
 //! - [`ztest`]: per-pixel Z-tests of two films, the normal quantile and Šidák-corrected
 //!   critical values.
 //! - [`random`]: proptest strategies for random floats, vectors, shapes and small scenes.
@@ -11,6 +12,7 @@
 //! dev-dependency cycle: they link the same pt-core as this crate); pt-core's unit tests must
 //! not, since they are built against a second copy of pt-core whose types differ from ours.
 
+pub mod bsdf;
 pub mod chi2;
 pub mod known;
 pub mod random;

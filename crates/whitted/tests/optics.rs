@@ -1,8 +1,12 @@
 //! The laws of reflection, refraction and Fresnel that Whitted's tracer relies on
-//! (`pt_core::optics`), as properties over random directions and indices.
+//! (`pt_core::optics`), as properties over random directions and indices, and the samples
+//! of glass's BSDF, which refracts.
 
 use proptest::prelude::*;
+use pt_testkit::bsdf::{check_sample, situation};
+use pt_testkit::random::uniform;
 use whitted::pt_core::glam::Vec3;
+use whitted::pt_core::material::Material;
 use whitted::pt_core::optics::{fresnel_dielectric, reflect, refract};
 
 fn unit() -> impl Strategy<Value = Vec3> {
@@ -117,4 +121,16 @@ fn fresnel_special_angles() {
     // Total internal reflection from glass to air beyond the critical angle (41.8 degrees).
     let cos_beyond = 50f32.to_radians().cos();
     assert_eq!(fresnel_dielectric(cos_beyond, 1.0 / 1.5), 1.0);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+
+    /// Glass's BSDF samples (reflection with probability F, else refraction by `refract`) are
+    /// well formed, for indices from 1.05 to 2.5 and directions on either side
+    /// (`pt_testkit::bsdf`; stage 1's tests check the other materials).
+    #[test]
+    fn glass_samples_are_well_formed(s in situation(), eta in uniform(1.05, 2.5)) {
+        check_sample(&Material::Dielectric { eta }, &s).map_err(TestCaseError::fail)?;
+    }
 }
