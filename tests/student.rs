@@ -1,10 +1,13 @@
-//! The student tree (`cargo run -p xtask -- student DIR [--solved-up-to N]`), made in memory:
-//! every exercise marker pair in the sources is well formed, each exercise is set by exactly
-//! one lecture, the stripped sources hold a `todo!` for each exercise while their anchors
-//! still resolve, and solving every lecture gives the workspace back. The student tree is not
-//! compiled here (too slow for the test suite).
+//! The student tree (`cargo run -p xtask -- student DIR [--solved-up-to N]`): made in
+//! memory, every exercise marker pair in the sources is well formed, each exercise is set by
+//! exactly one lecture, the stripped sources hold a `todo!` for each exercise while their
+//! anchors still resolve, no line of an answer is left in the student's file or lecture, and
+//! solving every lecture gives the workspace back; written to disk, the tree passes
+//! `cargo fmt --check` and `cargo clippy -- -D warnings`.
 
 use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::process::Command;
 use xtask::{lectures, markers, student};
 
 #[test]
@@ -77,3 +80,92 @@ fn every_exercise_becomes_a_todo_that_points_to_its_lecture() {
     }
 }
 
+/// A line of an exercise's answer that is long enough to give it away (20 characters or
+/// more once trimmed: `}` and `return None;` may recur anywhere).
+fn telling(line: &str) -> Option<&str> {
+    let line = line.trim();
+    (line.len() >= 20).then_some(line)
+}
+
+/// No telling line of an exercise's body survives in the student's copy of its file (in a
+/// doc comment, say) or of the lecture that sets it: the student tree keeps the contract,
+/// not the code.
+#[test]
+fn no_answer_is_left_next_to_its_todo() {
+    let root = student::workspace_root();
+    let files = student::tree_files(&root).expect("the workspace can be listed");
+    let texts = student::read_texts(&root, &files).expect("the files are readable");
+    let lecture_of = student::exercise_lectures(&texts).expect("no exercise is set twice");
+    let changed = student::transform(&texts, 0).expect("the student tree can be made");
+    let mut checked = 0;
+    for (path, text) in texts
+        .iter()
+        .filter(|(p, _)| p.extension().is_some_and(|e| e == "rs"))
+    {
+        let lines: Vec<&str> = text.lines().collect();
+        for ex in markers::exercises(text).expect("well-formed markers") {
+            let lecture = PathBuf::from(&lecture_of[&ex.name]);
+            let student_file = &changed[path];
+            let student_lecture = changed.get(&lecture).unwrap_or(&texts[&lecture]);
+            for line in lines[ex.start + 1..ex.end]
+                .iter()
+                .filter_map(|l| telling(l))
+            {
+                for (place, student_text) in [(path, student_file), (&lecture, student_lecture)] {
+                    assert!(
+                        !student_text.contains(line),
+                        "exercise {}: the student's {} still holds `{line}`",
+                        ex.name,
+                        place.display()
+                    );
+                }
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 20, "only {checked} lines checked");
+}
+
+/// The student tree builds without a warning: written into a temporary directory with
+/// every exercise stripped, it passes `cargo fmt --check` and `cargo clippy --workspace
+/// --all-targets -- -D warnings`, the steps of `just ci` before the tests (which fail there by
+/// design). Stripping a body only removes uses of items, so the tree with every exercise
+/// stripped has every warning a partly solved one (`--solved-up-to N`) can have.
+///
+/// Cost: clippy builds in a target directory of its own, kept between runs under this
+/// workspace's `target/tmp/student-target` (sharing this tree's would mix up the two trees'
+/// crates): a few minutes the first time, for every dependency (4 min 21 s measured on two
+/// loaded cores), then about a minute, for the workspace's crates.
+#[test]
+fn the_student_tree_builds_without_warnings() {
+    let root = student::workspace_root();
+    let tree = tempfile::tempdir().expect("a temporary directory");
+    let dir = tree.path().join("pt-student");
+    student::write_student_tree(&root, &dir, 0).expect("the student tree is written");
+    let target = Path::new(env!("CARGO_TARGET_TMPDIR")).join("student-target");
+    let run = |args: &[&str]| {
+        let out = Command::new(env!("CARGO"))
+            .args(args)
+            .current_dir(&dir)
+            .env("CARGO_TARGET_DIR", &target)
+            .output()
+            .expect("cargo runs");
+        assert!(
+            out.status.success(),
+            "`cargo {}` fails in the student tree:\n{}{}",
+            args.join(" "),
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
+    };
+    run(&["fmt", "--all", "--", "--check"]);
+    run(&[
+        "clippy",
+        "--workspace",
+        "--all-targets",
+        "--offline",
+        "--",
+        "-D",
+        "warnings",
+    ]);
+}

@@ -112,7 +112,8 @@ pub enum LightSelect {
 /// How a point on an area light is sampled.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum LightSampling {
-    /// Uniformly by area, converted to solid angle: `p_w = p_A d^2 / |cos(theta_l)|`.
+    /// Uniformly by area, the density converted to solid angle
+    /// ([`area_to_solid_angle`](crate::sampling::area_to_solid_angle)).
     Area,
     /// Spheres: uniformly within the cone they subtend; other shapes: by area.
     #[default]

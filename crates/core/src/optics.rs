@@ -22,12 +22,16 @@ pub fn reflect(wo: Vec3, n: Vec3) -> Vec3 {
 /// internal reflection, when `sin(theta_t) > 1`.
 pub fn refract(wi: Vec3, n: Vec3, eta: f32) -> Option<Vec3> {
     // EXERCISE: refract
+    // Snell's law in squares: sin^2(theta_t) = sin^2(theta_i) / eta^2.
     let cos_i = wi.dot(n);
     let sin2_i = (1.0 - cos_i * cos_i).max(0.0);
     let sin2_t = sin2_i / (eta * eta);
     if sin2_t > 1.0 {
         return None;
     }
+    // The tangential part of -wi, shrunk by 1 / eta, is that of wt (Snell's law); the normal
+    // part, -cos(theta_t) n, makes wt a unit vector:
+    // wt = -wi / eta + (cos(theta_i) / eta - cos(theta_t)) n.
     let cos_t = (1.0 - sin2_t).sqrt();
     Some(-wi / eta + (cos_i / eta - cos_t) * n)
     // EXERCISE_END

@@ -111,13 +111,14 @@ pub fn square_to_uniform_triangle(u: Vec2) -> Vec2 {
 }
 
 // ANCHOR: area_to_solid_angle
-/// Converts a density with respect to area at a point `p_light` with unit normal `n_light`,
-/// seen from `p` along the unit direction `wi`, into a density with respect to solid angle:
-/// `p_w = p_A |p - p_light|^2 / |cos(theta_light)|`.
+/// The density with respect to solid angle at `p` of the direction `wi` (unit length)
+/// towards a point `p_light` of a light, drawn with density `pdf_area` with respect to area,
+/// where the light's unit normal is `n_light` and `dist_sq = |p - p_light|^2`.
 ///
 /// Returns 0 when the light surface is seen exactly edge-on.
 pub fn area_to_solid_angle(pdf_area: f32, dist_sq: f32, n_light: Vec3, wi: Vec3) -> f32 {
     // EXERCISE: area_to_solid_angle
+    // p_w dw = p_A dA with dw = |cos(theta_light)| dA / |p - p_light|^2.
     let cos_light = n_light.dot(wi).abs();
     if cos_light <= 0.0 {
         0.0

@@ -3,7 +3,7 @@
 use crate::policy::{
     BsdfDirections, DirectionSampler, NoRecorder, NoTermination, Recorder, Termination,
 };
-use recursive_pt::mc_estimator::estimators::{emission_mis_weight, light_sample_mis};
+use recursive_pt::mc_estimator::estimators::light_sample_mis;
 use recursive_pt::mc_estimator::shading::Seen;
 use recursive_pt::mc_estimator::{Heuristic, ShadingPoint};
 use recursive_pt::pt_core::glam::Vec3;
@@ -78,19 +78,22 @@ impl PathTracer {
 }
 
 // ANCHOR: bounce
-/// The previous vertex as emission weighting needs it: `None` for the camera and after a
-/// specular bounce (emission there must count in full).
-#[derive(Clone, Copy)]
-struct Previous {
+/// The previous vertex of a path as the weight of the emission its direction sample finds
+/// needs it; the loop keeps an `Option<Previous>`, `None` for the camera and after a
+/// specular bounce (emission found there counts in full). Public, with public fields, so
+/// that the student tree, where the functions that make and read it are exercises, has no
+/// dead code.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Previous {
     /// Its position.
-    p: Vec3,
+    pub p: Vec3,
     /// The solid-angle density with which it sampled the direction the path left it in.
-    pdf: f32,
+    pub pdf: f32,
 }
 
-/// The path leaves the vertex at `p` along the sampled direction `s`: returns the new path
-/// throughput (`beta` times `fr |cos| / pdf`, which is `s.weight`) and the vertex as the next
-/// emission's weight needs it (`None` after a specular bounce).
+/// The path leaves the vertex at `p` along the direction sample `s`: returns the path
+/// throughput `beta_{k+1}` after this bounce (`beta` is `beta_k`), and the vertex as the
+/// weight of the next emission needs it (`None` after a specular bounce).
 #[inline]
 fn bounce(beta: Rgb, p: Vec3, s: &BsdfSample) -> (Rgb, Option<Previous>) {
     // EXERCISE: path_throughput
@@ -109,6 +112,7 @@ impl<T: Termination, D: DirectionSampler, R: Recorder> PathTracer<T, D, R> {
     #[inline]
     fn emission_weight(&self, scene: &Scene, prev: Option<Previous>, seen: &Seen, wi: Vec3) -> f32 {
         // EXERCISE: emission_weight
+        use recursive_pt::mc_estimator::estimators::emission_mis_weight;
         match (self.sampling, prev) {
             (Sampling::BsdfOnly, _) | (_, None) => 1.0,
             (Sampling::NeeOnly, Some(_)) => 0.0,

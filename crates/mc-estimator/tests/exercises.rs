@@ -1,14 +1,20 @@
-//! Direct checks of the two warps that lecture 1's implementation exercises rewrite
-//! (`square_to_cosine_hemisphere`, `area_to_solid_angle`), so that `just check mc-estimator`
-//! names the function at fault before the estimator tests show its effect.
+//! Direct checks of the functions that lecture 1's implementation exercises write
+//! (`square_to_cosine_hemisphere`, `area_to_solid_angle`, `emission_mis_weight`), so that
+//! `just check mc-estimator` names the function at fault before the estimator tests show
+//! its effect.
 //!
-//! Fixed seeds make every test deterministic; each tolerance is 5 standard errors of
-//! 200k samples (two-sided p < 1e-6 for a correct implementation).
+//! Fixed seeds make every test deterministic; each statistical tolerance is 5 standard
+//! errors of 200k samples (two-sided p < 1e-6 for a correct implementation).
 
-use mc_estimator::Estimate;
-use pt_core::Sampler;
+use mc_estimator::estimators::emission_mis_weight;
+use mc_estimator::shading::{Seen, trace_emission};
+use mc_estimator::{Estimate, Heuristic, ShadingPoint};
+use pt_core::builtin;
 use pt_core::glam::{Vec2, Vec3};
+use pt_core::light::{LightSampling, LightSelect};
+use pt_core::light_sampler::LightSampler;
 use pt_core::sampling::{area_to_solid_angle, square_to_cosine_hemisphere};
+use pt_core::{Ray, Sampler};
 
 const N: u64 = 200_000;
 
@@ -71,4 +77,73 @@ fn area_to_solid_angle_gives_the_subtended_solid_angle() {
         0.0,
         "edge-on"
     );
+}
+
+/// The two MIS weights of every direction light sampling draws sum to 1: the light half's
+/// `h(p_l, p_b)`, with `p_l` the density the light sample itself reports (selection times
+/// the light's own density), plus `emission_mis_weight`'s `h(p_b, p_l)`, which must find
+/// `p_l` again from what the direction sees. On `many-lights` (25 rectangles chosen by
+/// power, so the selection probability matters), `glossy-lights` (spheres sampled in their
+/// cone, seen from the sharpest metal plate) and `furnace` (the environment), for both heuristics; to
+/// 1e-4 for f32 rounding. Directions where another surface hides the sampled light are left
+/// out (in the furnace, the half that points into the sphere); at least 150 of 400 per
+/// scene are checked.
+#[test]
+fn mis_weights_of_a_light_sample_sum_to_one() {
+    let views = [
+        (
+            builtin::many_lights(),
+            Vec3::new(0.0, 3.0, 6.0),
+            Vec3::new(1.2, 0.0, 0.3),
+        ),
+        (
+            builtin::glossy_lights(),
+            Vec3::new(0.0, 2.0, 15.0),
+            Vec3::new(0.5, -1.25, 1.0),
+        ),
+        (builtin::furnace(), Vec3::new(0.0, 0.0, 4.0), Vec3::ZERO),
+    ];
+    for (scene, from, to) in views {
+        let d = (to - from).normalize();
+        let hit = scene
+            .intersect(&Ray::new(from, d))
+            .expect("the probe ray hits");
+        let sp = ShadingPoint::new(&scene, hit, -d);
+        let lights = LightSampler::new(&scene, LightSelect::Power);
+        let mut sampler = Sampler::new(13, 0, 0);
+        let mut checked = 0;
+        for _ in 0..400 {
+            let light = lights
+                .sample(sp.hit.p, sampler.next_1d())
+                .expect("lights exist");
+            let how = LightSampling::SolidAngle;
+            let Some(ls) = scene.sample_light(light.light, sp.hit.p, sampler.next_2d(), how) else {
+                continue;
+            };
+            let seen = trace_emission(&scene, &sp, ls.wi);
+            let sees_it = match seen {
+                Seen::Surface { hit, .. } => hit.light_index() == Some(light.light),
+                Seen::Environment { .. } => scene.environment == Some(light.light),
+            };
+            if !sees_it {
+                continue;
+            }
+            let (p_l, p_b) = (light.pmf * ls.pdf, sp.bsdf.pdf(sp.wo, ls.wi));
+            for h in [Heuristic::Balance, Heuristic::Power] {
+                let w_b = emission_mis_weight(&scene, &lights, sp.hit.p, &seen, ls.wi, p_b, h);
+                let sum = h.weight(p_l, p_b) + w_b;
+                assert!(
+                    (sum - 1.0).abs() < 1e-4,
+                    "{} {h:?}: w_l + w_b = {sum} (p_l {p_l}, p_b {p_b}, w_b {w_b})",
+                    scene.name
+                );
+            }
+            checked += 1;
+        }
+        assert!(
+            checked >= 150,
+            "{}: only {checked} directions checked",
+            scene.name
+        );
+    }
 }

@@ -1,6 +1,6 @@
 //! The direct + indirect split of incident light.
 
-use whitted::mc_estimator::{ShadingPoint, Strategy};
+use whitted::mc_estimator::Strategy;
 use whitted::pt_core::light::LightSelect;
 use whitted::pt_core::light_sampler::LightSampler;
 use whitted::pt_core::{Integrator, Ray, Rgb, Sampler, Scene};
@@ -69,6 +69,7 @@ impl DirectIndirect {
         count_emission: bool,
     ) -> Rgb {
         // EXERCISE: direct_indirect_trace
+        use whitted::mc_estimator::ShadingPoint;
         let Some(hit) = scene.intersect(ray) else {
             return if count_emission {
                 scene.env_le(ray.d)

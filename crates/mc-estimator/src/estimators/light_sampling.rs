@@ -31,8 +31,8 @@ pub(crate) fn unoccluded_contribution(scene: &Scene, sp: &ShadingPoint, ls: &Lig
 /// Lr ≈ fr(wo, wi) Le(p') G(p, p') / (P(k) p_A(p')),   G = V cos(theta) cos(theta') / |p - p'|^2
 /// ```
 ///
-/// which is the solid-angle estimate `fr Le |cos(theta)| / (P(k) p_w(wi))` with
-/// `p_w = p_A |p - p'|^2 / |cos(theta')|` ([`pt_core::sampling::area_to_solid_angle`]).
+/// which is the solid-angle estimate `fr Le |cos(theta)| / (P(k) p_w(wi))` with `p_w` the
+/// density `p_A` converted to solid angle ([`pt_core::sampling::area_to_solid_angle`]).
 /// Point lights are exact: `Le G / p_A` becomes `I / |p - p'|^2`.
 pub fn light_sampling(
     scene: &Scene,

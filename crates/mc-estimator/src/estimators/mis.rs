@@ -21,7 +21,8 @@ const HOW: LightSampling = LightSampling::SolidAngle;
 /// ```
 ///
 /// where `p_l = P(k) p_w(wi)` is the density of the light strategy in solid angle, `p_b` the
-/// BSDF's, and `h` the balance (`p / (p + q)`) or power (`p^2 / (p^2 + q^2)`) heuristic.
+/// BSDF's, and `h` the balance (`h(p_a, p_b) = p_a / (p_a + p_b)`) or power
+/// (`p_a^2 / (p_a^2 + p_b^2)`) heuristic.
 /// Delta lights and delta BSDF lobes can only be found by one strategy: their weight is 1.
 pub fn mis(
     scene: &Scene,
@@ -91,9 +92,10 @@ pub fn light_sample_mis(
 
 // ANCHOR: mis_emission_weight
 /// The BSDF half of MIS: the weight `w_b = h(p_b, p_l)` of emission `seen` along `wi` from
-/// the point `p`, where `p_b` is the density the direction was sampled with and `p_l` the
-/// density with which light sampling (choosing lights with `lights`) would have chosen the
-/// same direction.
+/// the point `p`, where `p_b = p_direction` is the density the direction was sampled with
+/// and `p_l` the density in solid angle with which light sampling (choosing lights with
+/// `lights`, then sampling the light the way [`light_sample_mis`] does) would have chosen
+/// the same direction: 0 if what is seen is no light.
 pub fn emission_mis_weight(
     scene: &Scene,
     lights: &LightSampler,
@@ -103,6 +105,7 @@ pub fn emission_mis_weight(
     p_direction: f32,
     heuristic: Heuristic,
 ) -> f32 {
+    // EXERCISE: mis_weight
     let p_light = match seen {
         Seen::Surface { hit, .. } => hit
             .light_index()
@@ -112,5 +115,6 @@ pub fn emission_mis_weight(
             .map_or(0.0, |k| lights.pmf(p, k) * scene.env_pdf(wi)),
     };
     heuristic.weight(p_direction, p_light)
+    // EXERCISE_END
 }
 // ANCHOR_END: mis_emission_weight
