@@ -130,7 +130,7 @@ fn bad_input_exits_2_names_the_value_and_writes_nothing() {
                 "--out",
                 "x.png",
             ],
-            "stage 'whitted' takes no --sampling; it takes --max-depth, --light-samples, --glass",
+            "stage 'whitted' takes no --sampling; it takes --max-depth, --light-samples, --glass, --ambient",
         ),
         (
             &[
@@ -263,16 +263,28 @@ fn whitted_figures_write_the_depth_sequence_and_the_table() {
             assert!(image.width > 0 && image.height > 0, "{}", png.display());
         }
     }
-    assert!(stage_dir.join("whitted-d10.png").exists());
-    assert!(stage_dir.join("glass-reference.png").exists());
+    for file in [
+        "whitted-d10.png",
+        "glass-reference.png",
+        "whitted-constant-1spp.png",
+        "whitted-sampled-1spp.png",
+        "whitted-sampled-d10.png",
+        "whitted-32x24.png",
+    ] {
+        assert!(stage_dir.join(file).exists(), "{file}");
+    }
     let table = std::fs::read_to_string(stage_dir.join("table.md")).unwrap();
     for needle in [
-        "| mirrors-d1.png | mirrors | 1 |",
-        "| glass-d10.png | glass | 10 |",
-        "| whitted-d10.png | whitted | 10 |",
+        "| mirrors-d1.png | mirrors | 1 | sampled |",
+        "| glass-d10.png | glass | 10 | sampled |",
+        "| whitted-d10.png | whitted | 10 | constant |",
         "rays/pixel",
         "| stochastic |",
         "RMSE glass pixels",
+        "| whitted-constant-1spp.png | constant | 1 |",
+        "| whitted-sampled-1spp.png | sampled | 1 |",
+        "the fastest of 3 renders",
+        "| whitted-32x24.png |",
     ] {
         assert!(table.contains(needle), "table.md lacks {needle}:\n{table}");
     }

@@ -385,7 +385,8 @@ pub fn plane_light() -> Scene {
 }
 
 /// Whitted's 1980 picture: a glass and a mirror sphere over a red-and-yellow checkerboard,
-/// lit by a point light under a sky-blue background.
+/// lit by a point light under a sky-blue background. It suggests Whitted's model: the sky as
+/// an ambient term (`--ambient constant`) rather than a light to sample.
 pub fn whitted() -> Scene {
     let mut b = SceneBuilder::new("whitted", look_at([0.0, 1.6, 5.0], [0.0, 0.7, 0.0], 45.0));
     b.defaults(RenderDefaults {
@@ -393,6 +394,7 @@ pub fn whitted() -> Scene {
         height: 240,
         spp: 16,
         max_depth: Some(10),
+        params: &[("ambient", "constant")],
     });
     whitted_stage(&mut b);
     let glass = b.material(Material::Dielectric { eta: 1.5 });

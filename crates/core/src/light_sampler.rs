@@ -38,26 +38,22 @@ impl LightSampler {
         match select {
             LightSelect::Uniform => LightSampler::Uniform { count },
             LightSelect::Power if count == 0 => LightSampler::Uniform { count },
-            LightSelect::Power => {
-                let radius = scene.radius();
-                let powers: Vec<f32> = scene
-                    .lights
-                    .iter()
-                    .map(|l| {
-                        let area = match l {
-                            Light::Area { prim, .. } => scene.prims[*prim as usize].shape.area(),
-                            _ => 0.0,
-                        };
-                        let power = l.power(area, radius);
-                        if power.is_finite() {
-                            power.max(0.0)
-                        } else {
-                            0.0
-                        }
-                    })
-                    .collect();
-                LightSampler::Power(Distribution1D::new(&powers))
-            }
+            LightSelect::Power => LightSampler::Power(Distribution1D::new(&powers(scene))),
+        }
+    }
+
+    /// Proportionally to power, like [`LightSelect::Power`], but never the environment: for
+    /// an ambient term that stands in for the environment's light (Whitted's). Chooses no
+    /// light if nothing else emits.
+    pub fn by_power_without_environment(scene: &Scene) -> Self {
+        let mut powers = powers(scene);
+        if let Some(env) = scene.environment {
+            powers[env] = 0.0;
+        }
+        if powers.iter().all(|&p| p == 0.0) {
+            LightSampler::Uniform { count: 0 }
+        } else {
+            LightSampler::Power(Distribution1D::new(&powers))
         }
     }
 
@@ -82,7 +78,7 @@ impl LightSampler {
     }
 
     /// The probability that [`LightSampler::sample`] chooses `light` for a shading point at
-    /// `p`.
+    /// `p` (meaningless for a sampler that chooses no light).
     #[inline]
     pub fn pmf(&self, _p: Vec3, light: usize) -> f32 {
         match self {
@@ -90,6 +86,28 @@ impl LightSampler {
             LightSampler::Power(d) => d.pmf(light),
         }
     }
+}
+
+/// The emitted power of every light of `scene`, for choosing by power (0 where it is not
+/// finite).
+fn powers(scene: &Scene) -> Vec<f32> {
+    let radius = scene.radius();
+    scene
+        .lights
+        .iter()
+        .map(|l| {
+            let area = match l {
+                Light::Area { prim, .. } => scene.prims[*prim as usize].shape.area(),
+                _ => 0.0,
+            };
+            let power = l.power(area, radius);
+            if power.is_finite() {
+                power.max(0.0)
+            } else {
+                0.0
+            }
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -130,5 +148,29 @@ mod tests {
             .map(|i| by_power.pmf(Vec3::ZERO, i))
             .fold(0.0f32, f32::max);
         assert!(bright > 0.85, "the bright light dominates: {bright}");
+    }
+
+    /// Without the environment: on `whitted` (a point light and a sky) the point light is
+    /// always chosen; on `furnace` (only a sky) no light is; on `cornell` (no environment)
+    /// the choice is that of [`LightSelect::Power`].
+    #[test]
+    fn without_the_environment_the_sky_is_never_chosen() {
+        let whitted = builtin::load("whitted").expect("built-in");
+        let env = whitted.environment.expect("whitted has a sky");
+        let s = LightSampler::by_power_without_environment(&whitted);
+        for k in 0..1000 {
+            let u = (k as f32 + 0.5) / 1000.0;
+            let c = s.sample(Vec3::ZERO, u).expect("the point light");
+            assert!(c.light != env && c.pmf == 1.0, "{c:?}");
+        }
+        let furnace = builtin::load("furnace").expect("built-in");
+        let none = LightSampler::by_power_without_environment(&furnace);
+        assert_eq!(none.sample(Vec3::ZERO, 0.5), None);
+        let cornell = builtin::load("cornell").expect("built-in");
+        let (a, b) = (
+            LightSampler::by_power_without_environment(&cornell),
+            LightSampler::new(&cornell, LightSelect::Power),
+        );
+        assert_eq!(a.sample(Vec3::ZERO, 0.3), b.sample(Vec3::ZERO, 0.3));
     }
 }

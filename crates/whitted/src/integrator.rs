@@ -6,7 +6,7 @@ use mc_estimator::pt_core::glam::Vec3;
 use mc_estimator::pt_core::light::LightSampling;
 use mc_estimator::pt_core::light_sampler::LightSampler;
 use mc_estimator::pt_core::material::Material;
-use mc_estimator::pt_core::optics::{fresnel_dielectric, reflect, refract};
+use mc_estimator::pt_core::optics;
 use mc_estimator::pt_core::{Hit, Integrator, Ray, Rgb, Sampler, Scene};
 
 /// How glass splits a ray between reflection and refraction.
@@ -21,13 +21,29 @@ pub enum GlassMode {
     Stochastic,
 }
 
+/// How the light of the environment reaches diffuse and glossy surfaces.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub enum Ambient {
+    /// Sampled like any other light: shadow rays in random directions, so the sky casts
+    /// shadows and the image is noisy.
+    #[default]
+    Sampled,
+    /// Whitted's ambient term `ka Ia`: the surface's albedo (for metals, its reflectance at
+    /// normal incidence) times this radiance, with no shadow ray and no noise; the
+    /// environment is then not sampled as a light, and only rays that escape see it.
+    Constant(Rgb),
+}
+
 /// Whitted's ray tracer.
 ///
 /// ```text
 /// L(x, wo) = Le(x, wo) + { R L(x, wr)                                   mirror
 ///                        { F L(x, wr) + (1 - F) / eta^2 L(x, wt)          glass
-///                        { (1/M) sum_j fr Le G / p(p'_j)                  otherwise (light sampling)
+///                        { (1/M) sum_j fr Le G / p(p'_j) + ka La          otherwise
 /// ```
+///
+/// where the last line is light sampling plus the ambient term of [`Ambient::Constant`]
+/// (`ka` the albedo, `La` its radiance; 0 for [`Ambient::Sampled`]).
 ///
 /// Depth counts bounces, as in every stage: the camera ray's hit has depth 0, and a hit at
 /// depth `max_depth` returns only its emission, without light samples or further rays. So
@@ -43,7 +59,10 @@ pub struct Whitted {
     pub light_samples: u32,
     /// Glass branching.
     pub glass: GlassMode,
-    /// How light sampling chooses a light.
+    /// How the environment's light reaches diffuse and glossy surfaces.
+    pub ambient: Ambient,
+    /// How light sampling chooses a light (never the environment with
+    /// [`Ambient::Constant`]: see [`LightSampler::by_power_without_environment`]).
     pub lights: LightSampler,
 }
 
@@ -61,7 +80,7 @@ impl Whitted {
         }
         match *scene.material(&hit) {
             Material::Mirror { reflectance } => {
-                let wr = reflect(wo, hit.ns);
+                let wr = optics::reflect(wo, hit.ns);
                 le + reflectance * self.trace(&hit.spawn_ray(wr), scene, sampler, depth + 1)
             }
             Material::Dielectric { eta } => le + self.glass(&hit, wo, eta, scene, sampler, depth),
@@ -77,14 +96,23 @@ impl Whitted {
                         sampler,
                     );
                 }
-                le + lr / self.light_samples.max(1) as f32
+                let ambient = match self.ambient {
+                    Ambient::Sampled => Rgb::BLACK,
+                    Ambient::Constant(la) => sp.bsdf.albedo() * la,
+                };
+                le + lr / self.light_samples.max(1) as f32 + ambient
             }
         }
     }
     // ANCHOR_END: whitted_trace
 
     // ANCHOR: whitted_glass
-    /// Light leaving glass towards `wo`: Fresnel-weighted reflection and refraction.
+    /// Light leaving glass of index `eta` (inside over outside) towards `wo` at `hit`, a
+    /// vertex at `depth`: the reflected and the transmitted light, each traced at `depth + 1`,
+    /// weighted by the Fresnel reflectance `F` and by `(1 - F) / eta_rel^2`, where `eta_rel`
+    /// is the index beyond the boundary over the index on `wo`'s side (both branches, or one
+    /// chosen with probability `F`, as [`GlassMode`] says); under total internal reflection,
+    /// only the reflected light.
     fn glass(
         &self,
         hit: &Hit,
@@ -94,6 +122,7 @@ impl Whitted {
         sampler: &mut Sampler,
         depth: u32,
     ) -> Rgb {
+        // EXERCISE: whitted_glass
         // Entering when wo is on the side the normal points to (outside); the normal on wo's
         // side and the index ratio eta_t / eta_i follow from that.
         let entering = wo.dot(hit.ns) > 0.0;
@@ -102,11 +131,11 @@ impl Whitted {
         } else {
             (-hit.ns, 1.0 / eta)
         };
-        let f = fresnel_dielectric(wo.dot(n), eta_rel);
-        let wr = reflect(wo, n);
+        let f = optics::fresnel_dielectric(wo.dot(n), eta_rel);
+        let wr = optics::reflect(wo, n);
         let reflected = |s: &mut Sampler| self.trace(&hit.spawn_ray(wr), scene, s, depth + 1);
         // Total internal reflection: no transmitted ray, and F = 1.
-        let Some(wt) = refract(wo, n, eta_rel) else {
+        let Some(wt) = optics::refract(wo, n, eta_rel) else {
             return reflected(sampler);
         };
         let transmitted = |s: &mut Sampler| {
@@ -122,6 +151,7 @@ impl Whitted {
                 }
             }
         }
+        // EXERCISE_END
     }
     // ANCHOR_END: whitted_glass
 }

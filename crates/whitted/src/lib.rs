@@ -13,7 +13,7 @@
 mod integrator;
 mod stage;
 
-pub use integrator::{GlassMode, Whitted};
+pub use integrator::{Ambient, GlassMode, Whitted};
 pub use mc_estimator;
 pub use mc_estimator::pt_core;
 pub use stage::{STAGE, bounded_depth};

@@ -1,11 +1,11 @@
 //! Stage 2's entry, and the depth parameter that the later stages share.
 
-use crate::integrator::{GlassMode, Whitted};
-use mc_estimator::pt_core::Scene;
+use crate::integrator::{Ambient, GlassMode, Whitted};
 use mc_estimator::pt_core::light::LightSelect;
 use mc_estimator::pt_core::light_sampler::LightSampler;
 use mc_estimator::pt_core::params::{Kind, Param, Params, UNLIMITED};
 use mc_estimator::pt_core::technique::{PerSample, Stage, StageError, Technique, Transport};
+use mc_estimator::pt_core::{Rgb, Scene};
 
 /// `--max-depth` of Whitted's tracer.
 const MAX_DEPTH: Param = Param {
@@ -49,12 +49,36 @@ pub const STAGE: Stage = Stage {
             default: "both",
             help: "trace both glass branches weighted by Fresnel, or one chosen with Fresnel probability",
         },
+        Param {
+            name: "ambient",
+            kind: Kind::Choice(&["sampled", "constant"]),
+            default: "sampled",
+            help: "the environment's light at diffuse and glossy hits: sampled as a light (shadow rays in random directions: noisy), or Whitted's ambient term, albedo times its mean radiance, unshadowed and noiseless (the whitted scene suggests it)",
+        },
     ],
-    variants: &["", "--glass stochastic", "--light-samples 4"],
+    variants: &[
+        "",
+        "--glass stochastic",
+        "--light-samples 4",
+        "--ambient constant",
+    ],
     build,
 };
 
 fn build(params: &Params, scene: &Scene) -> Result<Box<dyn Technique>, StageError> {
+    let (ambient, lights) = match params.text("ambient") {
+        "constant" => {
+            let la = scene.environment().map_or(Rgb::BLACK, |env| env.average());
+            (
+                Ambient::Constant(la),
+                LightSampler::by_power_without_environment(scene),
+            )
+        }
+        _ => (
+            Ambient::Sampled,
+            LightSampler::new(scene, LightSelect::Power),
+        ),
+    };
     Ok(Box::new(PerSample(Whitted {
         max_depth: bounded_depth(STAGE.name, params)?,
         light_samples: params.count("light-samples"),
@@ -62,6 +86,7 @@ fn build(params: &Params, scene: &Scene) -> Result<Box<dyn Technique>, StageErro
             "stochastic" => GlassMode::Stochastic,
             _ => GlassMode::Both,
         },
-        lights: LightSampler::new(scene, LightSelect::Power),
+        ambient,
+        lights,
     })))
 }

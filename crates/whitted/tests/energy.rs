@@ -9,7 +9,7 @@ use whitted::pt_core::material::Material;
 use whitted::pt_core::optics::fresnel_dielectric;
 use whitted::pt_core::render::{RenderSettings, render};
 use whitted::pt_core::{Estimate, Integrator, Ray, Rgb, Sampler, Scene};
-use whitted::{GlassMode, Whitted};
+use whitted::{Ambient, GlassMode, Whitted};
 
 const ETA: f32 = 1.5;
 
@@ -22,6 +22,7 @@ fn whitted(scene: &Scene, max_depth: u32, glass: GlassMode) -> Whitted {
         max_depth,
         light_samples: 1,
         glass,
+        ambient: Ambient::Sampled,
         lights: LightSampler::new(scene, LightSelect::Power),
     }
 }

@@ -76,6 +76,17 @@ impl Reference {
             (sum / n as f64).max(0.0)
         }
     }
+
+    /// The share of pixels of `image` (linear RGB, row-major) with a channel more than
+    /// `threshold` away from the reference.
+    pub fn share_off(&self, image: &[f32], threshold: f32) -> f64 {
+        let off = image
+            .chunks(3)
+            .zip(self.image.chunks(3))
+            .filter(|(a, r)| a.iter().zip(*r).any(|(a, r)| (a - r).abs() > threshold))
+            .count();
+        off as f64 / (image.len() / 3).max(1) as f64
+    }
 }
 
 /// Error and cost of one render against a reference.
@@ -164,5 +175,7 @@ mod tests {
         assert_eq!(reference.mse(&image, |p| p == 0), 0.75);
         assert_eq!(reference.mse(&image, |p| p == 1), 0.0, "never below 0");
         assert_eq!(reference.mse(&image, |_| false), 0.0);
+        assert_eq!(reference.share_off(&image, 0.5), 0.5);
+        assert_eq!(reference.share_off(&image, 1.0), 0.0);
     }
 }

@@ -121,27 +121,33 @@ pub struct RenderDefaults {
     /// Maximum path depth (bounces), if the scene asks for one; otherwise each stage's
     /// default applies.
     pub max_depth: Option<u32>,
+    /// Values the scene suggests for other stage parameters (name without `--`, value),
+    /// e.g. `("ambient", "constant")` for Whitted's ambient term; a stage without a
+    /// parameter of that name, or whose parameter refuses the value, ignores it.
+    pub params: &'static [(&'static str, &'static str)],
 }
 
 impl Default for RenderDefaults {
-    /// 256 x 256 at 64 spp, no depth of its own.
+    /// 256 x 256 at 64 spp, no depth and no other parameters of its own.
     fn default() -> Self {
         RenderDefaults {
             width: 256,
             height: 256,
             spp: 64,
             max_depth: None,
+            params: &[],
         }
     }
 }
 
 impl RenderDefaults {
     /// The stage parameters the scene suggests values for (name, value), for
-    /// [`Params::parse`](crate::params::Params::parse).
+    /// [`Params::parse`](crate::params::Params::parse): `max-depth`, then [`Self::params`].
     pub fn suggestions(&self) -> Vec<(&'static str, String)> {
         self.max_depth
             .map(|d| ("max-depth", d.to_string()))
             .into_iter()
+            .chain(self.params.iter().map(|&(n, v)| (n, v.to_string())))
             .collect()
     }
 }

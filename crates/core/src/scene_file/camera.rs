@@ -90,6 +90,7 @@ pub(super) fn render_defaults(def: &RenderDef) -> Check<RenderDefaults> {
         height: count(&def.height, "height", d.height, MAX_IMAGE_SIDE)?,
         spp: count(&def.spp, "spp", d.spp, u32::MAX)?,
         max_depth: def.max_depth.as_ref().map(|v| *v.get_ref()),
+        params: d.params,
     })
 }
 
