@@ -134,8 +134,8 @@ fn no_answer_is_left_next_to_its_todo() {
 ///
 /// Cost: clippy builds in a target directory of its own, kept between runs under this
 /// workspace's `target/tmp/student-target` (sharing this tree's would mix up the two trees'
-/// crates): a few minutes the first time, for every dependency (4 min 21 s measured on two
-/// loaded cores), then about a minute, for the workspace's crates.
+/// crates): minutes the first time, for every dependency (376 s measured, one build job on
+/// two cores loaded by other work), then 15 to 20 s, for the workspace's crates.
 #[test]
 fn the_student_tree_builds_without_warnings() {
     let root = student::workspace_root();
