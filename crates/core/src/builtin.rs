@@ -71,7 +71,7 @@ pub const BUILTINS: &[Builtin] = &[
     },
     Builtin {
         name: "whitted",
-        summary: "after Whitted 1980: glass and mirror spheres over a checkerboard, a point light, sky background",
+        summary: "after Whitted 1980: glass and mirror spheres over a checkerboard, a point light, sky background; suggests Whitted's ambient term (--ambient constant)",
         params: &[],
         build: |_| whitted(),
     },
