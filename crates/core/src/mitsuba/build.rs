@@ -83,6 +83,7 @@ pub(super) fn build(
         spp: view.spp,
         max_depth: Some(max_depth),
         rr_min_depth,
+        params: &[],
     });
     let mut ctx = Build {
         b,

@@ -129,10 +129,14 @@ pub struct RenderDefaults {
     /// The depth (bounces) from which Russian roulette may end paths, if the scene asks
     /// (Mitsuba's `rr_depth`); suggested to stages as their `rr-min-depth`.
     pub rr_min_depth: Option<u32>,
+    /// Values the scene suggests for other stage parameters (name without `--`, value),
+    /// e.g. `("ambient", "constant")` for Whitted's ambient term; a stage without a
+    /// parameter of that name, or whose parameter refuses the value, ignores it.
+    pub params: &'static [(&'static str, &'static str)],
 }
 
 impl Default for RenderDefaults {
-    /// 256 x 256 at 64 spp, no depth of its own.
+    /// 256 x 256 at 64 spp, no depth and no other parameters of its own.
     fn default() -> Self {
         RenderDefaults {
             width: 256,
@@ -140,6 +144,7 @@ impl Default for RenderDefaults {
             spp: 64,
             max_depth: None,
             rr_min_depth: None,
+            params: &[],
         }
     }
 }
@@ -147,11 +152,16 @@ impl Default for RenderDefaults {
 impl RenderDefaults {
     /// The stage parameters the scene suggests values for (name, value), for
     /// [`Params::parse`](crate::params::Params::parse): `max-depth` (a number of bounces or
-    /// `unlimited`) and `rr-min-depth`. A stage without such a parameter ignores it.
+    /// `unlimited`), `rr-min-depth`, then [`Self::params`]. A stage without such a parameter,
+    /// or whose parameter refuses the value, ignores it.
     pub fn suggestions(&self) -> Vec<(&'static str, String)> {
         let max_depth = self.max_depth.map(|d| ("max-depth", depth_name(d)));
         let rr = self.rr_min_depth.map(|d| ("rr-min-depth", d.to_string()));
-        max_depth.into_iter().chain(rr).collect()
+        max_depth
+            .into_iter()
+            .chain(rr)
+            .chain(self.params.iter().map(|&(n, v)| (n, v.to_string())))
+            .collect()
     }
 }
 

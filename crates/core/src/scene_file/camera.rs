@@ -91,6 +91,7 @@ pub(super) fn render_defaults(def: &RenderDef) -> Check<RenderDefaults> {
         spp: count(&def.spp, "spp", d.spp, u32::MAX)?,
         max_depth: def.max_depth.as_ref().map(|v| *v.get_ref()),
         rr_min_depth: None,
+        params: d.params,
     })
 }
 
