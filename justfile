@@ -21,15 +21,14 @@ stage NAME *ARGS:
 figures STAGE *ARGS:
     cargo run --release -- figures {{STAGE}} {{ARGS}}
 
-# One stage's tests, e.g. after an exercise: `just check mc-estimator`.  (cargo test -p STAGE; mc-estimator also: cargo test -p pt-core --lib -- sampling material; recursive-pt and iterative-pt also: cargo test -p pt-tests --test known_answers --test agreement)
+# One stage's tests after its lecture's exercises: `just check mc-estimator`. The stage's crate, then the shared suites for the stages up to it (needs no later lecture's exercise).  (cargo test -p STAGE; PT_CHECK_UP_TO=STAGE cargo test -p pt-tests --test known_answers --test agreement --test determinism --test energy)
 check STAGE:
     cargo test -p {{STAGE}}
-    if [ "{{STAGE}}" = mc-estimator ]; then cargo test -p pt-core --lib -- sampling material; fi
-    if [ "{{STAGE}}" = recursive-pt ] || [ "{{STAGE}}" = iterative-pt ]; then cargo test -p pt-tests --test known_answers --test agreement; fi
+    PT_CHECK_UP_TO={{STAGE}} cargo test -p pt-tests --test known_answers --test agreement --test determinism --test energy
 
-# The student tree in ../pt-student: every exercise body replaced by todo!.  (cargo run -p xtask -- student ../pt-student)
-student:
-    cargo run -p xtask -- student ../pt-student
+# The student tree in ../pt-student: every exercise body replaced by todo! (`--solved-up-to N` keeps those of lectures 1..N).  (cargo run -p xtask -- student ../pt-student [--solved-up-to N])
+student *ARGS:
+    cargo run -p xtask -- student ../pt-student {{ARGS}}
 
 # Rewrite the code blocks of lectures/*.md from the anchored source.  (cargo run -p xtask -- lectures)
 lectures:
@@ -73,13 +72,13 @@ exercise-whitted-depth:
 
 # ---- Lectures 3 and 4: recursive-pt and iterative-pt ----
 
-# Lecture 3, predict then measure: Kajiya against direct + indirect on cornell at 64 spp: RMSE and seconds against a reference.  (pt render ... --out out/exercises/...; pt compare A REF)
+# Lecture 3, predict then measure: Kajiya against direct + indirect on cornell at 64 spp: RMSE and seconds against a reference (direct + indirect at 1024 spp, seed 1).  (pt render ... --out out/exercises/...; pt compare A REF)
 exercise-kajiya:
     #!/usr/bin/env bash
     set -euo pipefail
     mkdir -p out/exercises
     size="--scene cornell --width 128 --height 128 --max-depth 8"
-    cargo run --release -q -- render --stage iterative-pt $size --spp 1024 --seed 1 --out out/exercises/cornell-reference.pfm
+    cargo run --release -q -- render --stage recursive-pt --integrator direct-indirect $size --spp 1024 --seed 1 --out out/exercises/cornell-reference.pfm
     for i in kajiya direct-indirect; do
         cargo run --release -q -- render --stage recursive-pt --integrator $i $size --spp 64 --out out/exercises/cornell-$i.pfm
         echo "$i against the reference:"
@@ -129,3 +128,44 @@ exercise-sampling:
             cargo run --release -q -- compare out/exercises/$scene-$s.pfm out/exercises/$scene-reference.pfm
         done
     done
+
+# ---- Lecture 5: Russian roulette ----
+
+# Lecture 5, predict then measure: the six roulette rules on cornell at equal time (3 s each, max depth 20), relMSE against seconds in out/exercises/roulette.png.  (pt bench --variant ... --time 3)
+exercise-roulette:
+    #!/usr/bin/env bash
+    set -euo pipefail
+    mkdir -p out/exercises
+    args=()
+    for rule in none fixed:0.25 fixed:0.9 throughput lecture mitsuba; do
+        args+=(--variant "russian-roulette --rr $rule --max-depth 20")
+    done
+    cargo run --release -q -- bench --scene cornell --width 128 --height 128 --time 3 --reference-spp 2048 "${args[@]}" --json out/exercises/roulette.json --plot out/exercises/roulette.png
+
+# Lecture 5, find the bug: a glass sphere in a white furnace must render 1; the throughput rule against the lecture's literal q = 1 - max(beta).  (pt render --stage russian-roulette --scene furnace:material=glass --rr RULE --stats ...)
+exercise-lecture-rule:
+    #!/usr/bin/env bash
+    set -euo pipefail
+    mkdir -p out/exercises
+    echo "furnace:material=glass, 64x64 at 64 spp: every pixel should be 1"
+    for rule in throughput lecture; do
+        json=out/exercises/glass-$rule.json
+        cargo run --release -q -- render --stage russian-roulette --scene furnace:material=glass --rr $rule --rr-min-depth 0 --max-depth 50 --spp 64 --stats $json --out out/exercises/glass-$rule.png > /dev/null
+        mean=$(tr -d ' \n' < $json | sed 's/.*"mean_rgb":\[\([^],]*\).*/\1/')
+        echo "$rule: image mean $mean"
+    done
+
+# Lecture 5, measure: which --rr-min-depth makes the throughput rule most efficient on cornell (2 s each, no depth cap)?  (pt bench --variant "russian-roulette --rr-min-depth N" ...)
+exercise-rr-min-depth:
+    #!/usr/bin/env bash
+    set -euo pipefail
+    mkdir -p out/exercises
+    args=()
+    for n in 0 1 2 3 5 8; do
+        args+=(--variant "russian-roulette --rr throughput --rr-min-depth $n")
+    done
+    cargo run --release -q -- bench --scene cornell --width 128 --height 128 --time 2 --reference-spp 2048 "${args[@]}" --json out/exercises/rr-min-depth.json
+
+# Peer benchmark against Mitsuba 3 on cornell at equal time: seconds, MSE, efficiency table (installs Mitsuba into target/peer-venv; see bench/peer/README.md).  (python3 bench/peer/peer_bench.py)
+peer-bench *ARGS:
+    python3 bench/peer/peer_bench.py {{ARGS}}

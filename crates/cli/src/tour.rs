@@ -1,15 +1,13 @@
 //! `pt tour`: every stage's pictures at a small budget, with an HTML gallery.
 
+use crate::bench;
 use crate::error::CliError;
-use crate::report::{Stats, progress_bar};
-use crate::stages::{self, RecursiveArg, StageOptions};
+use crate::report::{Stats, advance, progress_bar};
+use crate::stages::{self, STAGES};
 use clap::Args;
-use mc_estimator::{Heuristic, Strategy};
-use pt_core::builtin::SCENES;
+use pt_core::builtin;
 use pt_core::image_io::{RgbImage, write_atomically};
-use pt_core::integrator::Aov;
-use pt_core::light::LightSelect;
-use pt_core::render::RenderSettings;
+use pt_core::render::{Clock, RenderSettings};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -37,92 +35,41 @@ impl Default for TourArgs {
     }
 }
 
-/// One picture of the tour.
+/// One picture of the tour: a stage, its options, a built-in scene and samples per pixel.
 struct Entry {
     stage: &'static str,
-    variant: String,
+    options: &'static str,
     scene: &'static str,
-    options: StageOptions,
     spp: u32,
 }
 
-/// The pictures of the tour, stage by stage in lecture order.
+/// The pictures of the tour, stage by stage in lecture order, from each stage's entry (at
+/// the depth each scene suggests, or the stage's default).
 fn entries() -> Vec<Entry> {
     let mut v = Vec::new();
-    for (scene, _) in SCENES {
-        for aov in Aov::ALL {
-            v.push(Entry {
-                stage: "debug",
-                variant: aov.name().to_string(),
-                scene,
-                options: StageOptions {
-                    aov,
-                    ..StageOptions::default()
-                },
-                spp: 4,
-            });
-        }
-    }
-    for (scene, _) in SCENES {
-        let strategy = Strategy::Mis(LightSelect::Power, Heuristic::Power);
-        v.push(Entry {
-            stage: "mc-estimator",
-            variant: strategy.name().to_string(),
-            scene,
-            options: StageOptions {
-                strategy,
-                ..StageOptions::default()
-            },
-            spp: 16,
-        });
-    }
-    for (scene, max_depth) in [("mirrors", 10), ("glass", 10), ("whitted", 10)] {
-        v.push(Entry {
-            stage: "whitted",
-            variant: format!("d{max_depth}"),
-            scene,
-            options: StageOptions {
-                max_depth,
-                light_samples: 4,
-                ..StageOptions::default()
-            },
-            spp: 8,
-        });
-    }
-    for (scene, recursive) in [
-        ("cornell", RecursiveArg::Kajiya),
-        ("cornell", RecursiveArg::DirectIndirect),
-    ] {
-        v.push(Entry {
-            stage: "recursive-pt",
-            variant: match recursive {
-                RecursiveArg::Kajiya => "kajiya",
-                RecursiveArg::DirectIndirect => "direct-indirect",
+    for e in STAGES {
+        for shot in e.tour {
+            let scenes = if shot.scene == "*" {
+                builtin::names()
+            } else {
+                vec![shot.scene]
+            };
+            for scene in scenes {
+                v.push(Entry {
+                    stage: e.stage.name,
+                    options: shot.options,
+                    scene,
+                    spp: shot.spp,
+                });
             }
-            .to_string(),
-            scene,
-            options: StageOptions {
-                recursive,
-                ..StageOptions::default()
-            },
-            spp: 16,
-        });
-    }
-    for scene in ["cornell", "glossy-lights", "env-sun", "whitted"] {
-        v.push(Entry {
-            stage: "iterative-pt",
-            variant: "mis".to_string(),
-            scene,
-            options: StageOptions::default(),
-            spp: 16,
-        });
+        }
     }
     v
 }
 
 struct Row {
     stage: &'static str,
-    variant: String,
+    technique: String,
     scene: &'static str,
     file: String,
     stats: String,
@@ -139,47 +86,40 @@ pub fn run(args: &TourArgs) -> Result<(), CliError> {
         let width = d.width.min(args.max_width.max(1));
         let height = (d.height as u64 * width as u64 / d.width as u64).max(1) as u32;
         let settings = RenderSettings {
-            width,
-            height,
-            spp: e.spp,
-            seed: 0,
             threads: args.threads,
+            ..RenderSettings::new(width, height, e.spp)
         };
-        let bar = progress_bar(&format!("{} {} {}", e.stage, e.variant, e.scene));
-        let progress = |done: usize, total: usize| {
-            bar.set_length(total as u64);
-            bar.set_position(done as u64);
-        };
-        let (render, integrator) =
-            stages::render(e.stage, &e.options, &scene, &settings, &progress)?;
+        let bar = progress_bar(&format!("{} {} {}", e.stage, e.options, e.scene));
+        let rendered =
+            stages::render_with(e.stage, e.options, &scene, &settings, &|f| advance(&bar, f))?;
         bar.finish_and_clear();
         let image = RgbImage {
             width,
             height,
-            data: render.film.to_rgb(),
+            data: rendered.render.film.to_rgb(),
         };
-        let exposure = if e.options.aov == Aov::Distance && e.stage == "debug" {
+        let exposure = if e.options == "--aov distance" {
             // Map the farthest hit to white.
             let max = image.data.iter().copied().fold(0.0f32, f32::max);
             if max > 0.0 { -max.log2() } else { 0.0 }
         } else {
             0.0
         };
-        let file = format!("{}/{}-{}.png", e.stage, e.scene, e.variant);
+        let file = format!("{}/{}-{}.png", e.stage, e.scene, rendered.name);
         let path = args.out_dir.join(&file);
         std::fs::create_dir_all(path.parent().expect("tour files live in a stage directory"))?;
         image.write(&path, exposure)?;
         let st = Stats::new(
             e.stage,
-            &integrator,
+            &rendered.name,
             e.scene,
             &settings,
-            e.options.max_depth,
-            &render,
+            &rendered.params,
+            &rendered.render,
         );
         rows.push(Row {
             stage: e.stage,
-            variant: e.variant,
+            technique: rendered.name.clone(),
             scene: e.scene,
             file,
             stats: st.summary(),
@@ -188,49 +128,101 @@ pub fn run(args: &TourArgs) -> Result<(), CliError> {
         });
     }
     print_table(&rows);
+    let bench = stages_at_equal_time(args)?;
+    println!(
+        "\nThe path tracers on cornell at equal time:\n{}",
+        bench::table_md(&bench)
+    );
     let index = args.out_dir.join("index.html");
-    write_atomically(&index, html(&rows).as_bytes())?;
+    write_atomically(&index, html(&rows, &bench).as_bytes())?;
     println!("wrote {} images and {}", rows.len(), index.display());
     Ok(())
 }
 
+/// The stages that solve the rendering equation, on `cornell` at equal time and one depth
+/// (so that they estimate one image): the tour's closing `pt bench` table.
+fn stages_at_equal_time(args: &TourArgs) -> Result<Vec<bench::Row>, CliError> {
+    const VARIANTS: [&str; 4] = [
+        "recursive-pt --integrator kajiya --max-depth 8",
+        "recursive-pt --integrator direct-indirect --max-depth 8",
+        "iterative-pt --sampling mis --max-depth 8",
+        "russian-roulette --rr throughput --max-depth 8",
+    ];
+    let scene = crate::scenes::load("cornell")?;
+    let width = args.max_width.clamp(1, 64);
+    let texts: Vec<String> = VARIANTS.iter().map(|v| v.to_string()).collect();
+    let variants = bench::parse_variants(&texts, &scene)?;
+    let (reference, _) =
+        bench::default_reference(&variants, &scene, (width, width, 1024), args.threads)?;
+    let plan = bench::Plan {
+        budget: bench::Budget::Time(0.5),
+        width,
+        height: width,
+        seed: 0,
+        repeat: 1,
+        threads: args.threads,
+        points: false,
+        clock: Clock::Cpu,
+    };
+    Ok(bench::measure_variants(&scene, &variants, &reference, &plan)?.rows)
+}
+
 fn print_table(rows: &[Row]) {
     println!(
-        "{:14} {:16} {:15} {:>9} {:>12}  file",
-        "stage", "variant", "scene", "seconds", "samples/s"
+        "{:14} {:26} {:15} {:>9} {:>12}  file",
+        "stage", "technique", "scene", "seconds", "samples/s"
     );
     for r in rows {
         println!(
-            "{:14} {:16} {:15} {:>9.3} {:>12.0}  {}",
-            r.stage, r.variant, r.scene, r.seconds, r.samples_per_second, r.file
+            "{:14} {:26} {:15} {:>9.3} {:>12.0}  {}",
+            r.stage, r.technique, r.scene, r.seconds, r.samples_per_second, r.file
         );
     }
 }
 
-fn html(rows: &[Row]) -> String {
+fn html(rows: &[Row], bench: &[bench::Row]) -> String {
     let mut s = String::from(
         "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>pt tour</title>\n<style>\
          body{font-family:sans-serif;background:#222;color:#ddd;margin:2em}\
          figure{display:inline-block;margin:0.5em;vertical-align:top;max-width:240px}\
-         img{image-rendering:pixelated;width:240px}figcaption{font-size:0.8em}</style></head><body>\n\
+         img{image-rendering:pixelated;width:240px}figcaption{font-size:0.8em}\
+         table{border-collapse:collapse}td,th{padding:0.2em 0.6em;text-align:right}</style></head><body>\n\
          <h1>pt tour</h1>\n",
     );
     let mut current = "";
     for r in rows {
         if r.stage != current {
             current = r.stage;
-            let about = stages::STAGES
+            let about = STAGES
                 .iter()
-                .find(|st| st.name == r.stage)
-                .map_or("", |st| st.about);
+                .find(|e| e.stage.name == r.stage)
+                .map_or("", |e| e.stage.summary);
             let _ = writeln!(s, "<h2>{}</h2><p>{}</p>", r.stage, about);
         }
         let _ = writeln!(
             s,
             "<figure><img src=\"{}\" alt=\"{} {}\"><figcaption><b>{} / {}</b><br>{}</figcaption></figure>",
-            r.file, r.scene, r.variant, r.scene, r.variant, r.stats
+            r.file, r.scene, r.technique, r.scene, r.technique, r.stats
         );
     }
-    s.push_str("</body></html>\n");
+    s.push_str(
+        "<h2>The path tracers on cornell at equal time</h2>\n<p>0.5 CPU seconds per worker \
+         thread each, max depth 8, against a cached reference (<code>pt bench</code>; \
+         efficiency is 1 / (MSE x seconds)).</p>\n<table><tr><th>variant</th><th>spp</th>\
+         <th>seconds</th><th>MSE</th><th>relMSE</th><th>efficiency</th></tr>\n",
+    );
+    for r in bench {
+        let _ = writeln!(
+            s,
+            "<tr><td>{}</td><td>{}</td><td>{:.3}</td><td>{:.4e}</td><td>{:.4e}</td><td>{}</td></tr>",
+            r.variant,
+            r.spp,
+            r.seconds,
+            r.mse,
+            r.relmse,
+            bench::significant(r.efficiency)
+        );
+    }
+    s.push_str("</table>\n</body></html>\n");
     s
 }

@@ -106,6 +106,9 @@ impl Bvh {
         any_hit: bool,
         mut test: F,
     ) -> bool {
+        if self.order.is_empty() {
+            return false;
+        }
         let rd = RayData::new(ray);
         let mut stack = [(0u32, 0.0f32); STACK];
         let mut sp = 0usize;

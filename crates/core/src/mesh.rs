@@ -1,7 +1,8 @@
-//! Triangle meshes (Wavefront OBJ or generated), boxes, and transforms of shapes.
+//! Triangle meshes (Wavefront OBJ, PLY or generated), boxes, and transforms of shapes.
 
+use crate::ply::{PlyError, load_ply};
 use crate::shape::Shape;
-use glam::{Affine3A, Mat3, Vec3};
+use glam::{Affine3A, Mat3, Vec2, Vec3};
 use std::f32::consts::PI;
 use std::path::Path;
 
@@ -12,6 +13,8 @@ pub struct TriangleMesh {
     pub positions: Vec<Vec3>,
     /// Per-vertex shading normals: empty, or one per position.
     pub normals: Vec<Vec3>,
+    /// Per-vertex texture coordinates: empty, or one per position.
+    pub uvs: Vec<Vec2>,
     /// Vertex indices of each triangle, counter-clockwise seen from the front.
     pub indices: Vec<[u32; 3]>,
 }
@@ -33,9 +36,24 @@ pub enum MeshError {
         /// The file.
         path: String,
     },
+    /// A PLY file could not be used.
+    #[error(transparent)]
+    Ply(#[from] PlyError),
 }
 
 impl TriangleMesh {
+    /// Loads a mesh file: PLY if its name ends in `.ply`, else Wavefront OBJ.
+    pub fn load(path: &Path) -> Result<Self, MeshError> {
+        if path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("ply"))
+        {
+            Ok(load_ply(path)?)
+        } else {
+            Self::load_obj(path)
+        }
+    }
+
     /// Loads every model of an OBJ file into one mesh (faces are triangulated).
     pub fn load_obj(path: &Path) -> Result<Self, MeshError> {
         let opts = tobj::LoadOptions {
@@ -49,6 +67,7 @@ impl TriangleMesh {
         })?;
         let mut mesh = TriangleMesh::default();
         let mut all_have_normals = true;
+        let mut all_have_uvs = true;
         for m in &models {
             let base = mesh.positions.len() as u32;
             let m = &m.mesh;
@@ -66,6 +85,12 @@ impl TriangleMesh {
             } else {
                 all_have_normals = false;
             }
+            if m.texcoords.len() * 3 == m.positions.len() * 2 {
+                mesh.uvs
+                    .extend(m.texcoords.chunks_exact(2).map(|t| Vec2::new(t[0], t[1])));
+            } else {
+                all_have_uvs = false;
+            }
             mesh.indices.extend(
                 m.indices
                     .chunks_exact(3)
@@ -74,6 +99,9 @@ impl TriangleMesh {
         }
         if !all_have_normals {
             mesh.normals.clear();
+        }
+        if !all_have_uvs {
+            mesh.uvs.clear();
         }
         if mesh.indices.is_empty() {
             return Err(MeshError::Empty {
@@ -119,6 +147,41 @@ impl TriangleMesh {
         mesh
     }
 
+    /// The mesh with smooth vertex normals if it has none, as Mitsuba computes them: at each
+    /// vertex, the mean of its triangles' normals weighted by the triangle's angle there.
+    /// Vertices of degenerate triangles only may keep a zero normal (shading then falls back
+    /// to the geometric normal).
+    pub fn with_vertex_normals(mut self) -> Self {
+        if !self.normals.is_empty() {
+            return self;
+        }
+        let mut normals = vec![Vec3::ZERO; self.positions.len()];
+        for &[a, b, c] in &self.indices {
+            let p = [a, b, c].map(|i| self.positions[i as usize]);
+            let n = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
+            for k in 0..3 {
+                let (e1, e2) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
+                let angle = e1.angle_between(e2);
+                if angle.is_finite() {
+                    normals[[a, b, c][k] as usize] += n * angle;
+                }
+            }
+        }
+        self.normals = normals.into_iter().map(Vec3::normalize_or_zero).collect();
+        self
+    }
+
+    /// The mesh with its front side turned: windings reversed, normals negated.
+    pub fn flipped(mut self) -> Self {
+        for t in &mut self.indices {
+            t.swap(1, 2);
+        }
+        for n in &mut self.normals {
+            *n = -*n;
+        }
+        self
+    }
+
     /// The mesh with `t` applied to positions (and its inverse transpose to normals).
     pub fn transformed(&self, t: &Affine3A) -> Self {
         let normal_matrix = Mat3::from(t.matrix3).inverse().transpose();
@@ -134,12 +197,21 @@ impl TriangleMesh {
                 .iter()
                 .map(|n| (normal_matrix * *n).normalize_or_zero())
                 .collect(),
+            uvs: self.uvs.clone(),
             indices: self
                 .indices
                 .iter()
                 .map(|&[a, b, c]| if flip { [a, c, b] } else { [a, b, c] })
                 .collect(),
         }
+    }
+
+    /// Each triangle's three texture coordinates (if the mesh has them), in the order of
+    /// [`TriangleMesh::triangles`].
+    pub fn triangle_uvs(&self) -> impl Iterator<Item = Option<[Vec2; 3]>> + '_ {
+        self.indices
+            .iter()
+            .map(|t| (!self.uvs.is_empty()).then(|| t.map(|i| self.uvs[i as usize])))
     }
 
     /// The triangles as shapes, with each triangle's three vertex normals (if any).
@@ -199,7 +271,14 @@ pub enum TransformError {
 
 /// `shape` mapped by the affine transform `t`, keeping its front side.
 pub fn transform_shape(shape: &Shape, t: &Affine3A) -> Result<Shape, TransformError> {
-    let det = t.matrix3.determinant();
+    // In f64: the determinant of a uniform scale by 1e14 (1e42) or 1e-15 (1e-45) is not a
+    // normal f32, though the transform is fine.
+    let det = glam::DMat3::from_cols(
+        t.matrix3.x_axis.as_dvec3(),
+        t.matrix3.y_axis.as_dvec3(),
+        t.matrix3.z_axis.as_dvec3(),
+    )
+    .determinant();
     if det == 0.0 || !det.is_finite() {
         return Err(TransformError::Singular);
     }
@@ -246,6 +325,36 @@ mod tests {
                 assert!(e1.cross(e2).normalize().dot(c) > 0.99);
             }
         }
+    }
+
+    /// A square of two triangles folded along its diagonal gets, at the fold, the
+    /// angle-weighted mean of both faces' normals; flipping negates them and the windings.
+    #[test]
+    fn vertex_normals_weigh_faces_by_angle() {
+        let mesh = TriangleMesh {
+            positions: vec![
+                Vec3::ZERO,
+                Vec3::X,
+                Vec3::new(1.0, 1.0, 0.0),
+                Vec3::new(0.0, 1.0, 1.0),
+            ],
+            normals: Vec::new(),
+            uvs: Vec::new(),
+            indices: vec![[0, 1, 2], [0, 2, 3]],
+        }
+        .with_vertex_normals();
+        assert_eq!(mesh.normals[1], Vec3::Z);
+        let n3 = Vec3::new(1.0, -1.0, 1.0).normalize();
+        assert!(
+            (mesh.normals[3] - n3).length() < 1e-6,
+            "{}",
+            mesh.normals[3]
+        );
+        // At vertex 0 both faces meet at 45 and 60 degrees (approximately): a mix of both.
+        assert!(mesh.normals[0].z > n3.z && mesh.normals[0].x > 0.0);
+        let flipped = mesh.clone().flipped();
+        assert_eq!(flipped.indices, [[0, 2, 1], [0, 3, 2]]);
+        assert_eq!(flipped.normals[1], -Vec3::Z);
     }
 
     #[test]

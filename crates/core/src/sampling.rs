@@ -132,15 +132,16 @@ pub fn square_to_uniform_triangle(u: Vec2) -> Vec2 {
 }
 
 // ANCHOR: area_to_solid_angle
-/// Converts a density with respect to area at a point `p_light` with unit normal `n_light`,
-/// seen from `p` along the unit direction `wi`, into a density with respect to solid angle:
-/// `p_w = p_A |p - p_light|^2 / |cos(theta_light)|`.
+/// The density with respect to solid angle at `p` of the direction `wi` (unit length)
+/// towards a point `p_light` of a light, drawn with density `pdf_area` with respect to area,
+/// where the light's unit normal is `n_light` and `dist_sq = |p - p_light|^2`.
 ///
 /// Returns 0 when the light surface is seen exactly edge-on, and whenever the density is not a
 /// finite float: no estimator can divide by it, so no sample with it is used, and 0 is then
 /// the density of the samples that are (MIS gives the other strategy its full weight).
 pub fn area_to_solid_angle(pdf_area: f32, dist_sq: f32, n_light: Vec3, wi: Vec3) -> f32 {
     // EXERCISE: area_to_solid_angle
+    // p_w dw = p_A dA with dw = |cos(theta_light)| dA / |p - p_light|^2.
     let cos_light = n_light.dot(wi).abs();
     let pdf = pdf_area * dist_sq / cos_light;
     // Edge-on (`x / 0 = inf`), a light whose area underflowed (`1 / area = inf`), a tiny light
@@ -177,6 +178,8 @@ mod tests {
     use proptest::prelude::*;
 
     proptest! {
+        /// Every warp but lecture 1's exercise (`square_to_cosine_hemisphere`, checked by
+        /// mc-estimator's tests) lands on its domain.
         #[test]
         fn warps_land_on_their_domains(x in 0.0f32..1.0, y in 0.0f32..1.0, c in -0.99f32..0.999) {
             let u = Vec2::new(x, y);
@@ -184,8 +187,6 @@ mod tests {
             prop_assert!((square_to_uniform_sphere(u).length() - 1.0).abs() < 1e-5);
             let h = square_to_uniform_hemisphere(u);
             prop_assert!((h.length() - 1.0).abs() < 1e-5 && h.z >= 0.0);
-            let w = square_to_cosine_hemisphere(u);
-            prop_assert!((w.length() - 1.0).abs() < 1e-5 && w.z >= 0.0);
             let k = square_to_uniform_cone(u, c);
             prop_assert!((k.length() - 1.0).abs() < 1e-5 && k.z >= c - 1e-5);
             let b = square_to_uniform_triangle(u);

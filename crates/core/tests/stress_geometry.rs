@@ -25,6 +25,7 @@ use proptest::sample::select;
 use proptest::test_runner::RngSeed;
 use pt_core::camera::{Camera, CameraDesc};
 use pt_core::light::{Light, LightSampling, LightSelect};
+use pt_core::light_sampler::LightSampler;
 use pt_core::material::Material;
 use pt_core::mesh::{transform_shape, unit_cube_faces};
 use pt_core::ray::gamma;
@@ -1244,7 +1245,9 @@ proptest! {
         let scene = b.build();
 
         // Light selection: powers and probabilities.
+        let p0 = at(Vec3::new(0.5, 0.5, 0.5));
         for sel in [LightSelect::Power, LightSelect::Uniform] {
+            let sampler = LightSampler::new(&scene, sel);
             let mut sum = 0.0f64;
             for (i, light) in scene.lights.iter().enumerate() {
                 let area = match light {
@@ -1253,14 +1256,14 @@ proptest! {
                 };
                 let power = light.power(area, scene.radius());
                 prop_assert!(power.is_finite() && power >= 0.0, "power {power} of {light:?}");
-                let pmf = scene.light_select_pmf(i, sel);
+                let pmf = sampler.pmf(p0, i);
                 prop_assert!(pmf.is_finite() && (0.0..=1.0).contains(&pmf), "pmf {pmf} of light {i}");
                 sum += pmf as f64;
             }
             prop_assert!((sum - 1.0).abs() < 1e-5, "{:?} pmfs sum to {}", sel, sum);
-            let (i, pmf, u) = scene.select_light(select_u, sel).expect("the scene has lights");
-            prop_assert!(pmf.is_finite() && pmf > 0.0 && pmf == scene.light_select_pmf(i, sel), "selected {i} with {pmf}");
-            prop_assert!((0.0..1.0).contains(&u), "remapped u {u}");
+            let chosen = sampler.sample(p0, select_u).expect("the scene has lights");
+            let (i, pmf) = (chosen.light, chosen.pmf);
+            prop_assert!(pmf.is_finite() && pmf > 0.0 && pmf == sampler.pmf(p0, i), "selected {i} with {pmf}");
         }
 
         let prim_of = |shape: &Shape| scene.prims.iter().position(|p| p.shape == *shape);
@@ -1294,12 +1297,10 @@ proptest! {
     }
 }
 
-/// The case [`MIN_NEAR_SIZE`] excludes: a sphere light of radius 1e-21 sampled from 1.5 to 10
-/// radii away. `Scene::sample_light` computes `wi = d / sqrt(|d|^2)` with `|d|^2` subnormal,
-/// which leaves `wi` up to 2.5e-3 off unit length. The fix belongs in scene.rs (normalise `d`
-/// after dividing it by its largest component, in `sample_light` and in `light_pdf`).
+/// A case [`MIN_NEAR_SIZE`] excludes from the property: a sphere light of radius 1e-21
+/// sampled from 1.5 to 10 radii away, where `|d|^2` is subnormal and `d / sqrt(|d|^2)` would
+/// be up to 2.5e-3 off unit length. `Scene::sample_light` must still return unit directions.
 #[test]
-#[ignore = "needs the scene.rs fix described in the doc comment"]
 fn sample_light_next_to_a_tiny_light_gives_a_unit_direction() {
     let (center, radius) = (Vec3::Y, 1e-21f32);
     let mut b = SceneBuilder::new("tiny-light", camera());
@@ -1330,13 +1331,9 @@ fn sample_light_next_to_a_tiny_light_gives_a_unit_direction() {
     }
 }
 
-/// `mesh::transform_shape` calls a transform singular when its determinant is 0 or not finite:
-/// a uniform scale of 1e14 has determinant 1e42, which overflows f32, and one of 1e-15 has
-/// 1e-45, which underflows, so boxes and rectangles beyond ~1e12 or below ~1e-13 cannot be
-/// placed (what limits `camera_inside_sphere_or_box_sees_the_inside` to 1e-12 to 1e12). The
-/// fix belongs in mesh.rs (decide singularity relative to the columns' lengths, or in f64).
+/// `mesh::transform_shape` accepts uniform scales of 1e-15 and 1e14, whose determinants
+/// (1e-45 and 1e42) are not normal f32s: a box or rectangle can be placed at any scale.
 #[test]
-#[ignore = "needs the mesh.rs fix described in the doc comment"]
 fn transform_shape_accepts_boxes_at_any_scale() {
     for scale in [1e-15f32, 1e14] {
         let t = Affine3A::from_scale(Vec3::splat(scale));
@@ -1346,14 +1343,11 @@ fn transform_shape_accepts_boxes_at_any_scale() {
     }
 }
 
-/// A bright large light: radiance 1e30 on a rectangle of 1e5 by 1e5. Its power for light
-/// selection, `pi area Le = 3e40`, overflows f32, and `SceneBuilder::build` panics in
-/// `Distribution1D::new` ("weights must be finite"), which is why
-/// `bright_tiny_and_dim_large_lights` pairs bright with tiny and large with dim. The fix
-/// belongs in scene.rs / light.rs (compute the powers in f64 and scale them by the largest
-/// before building the distribution; the selection probabilities only need their ratios).
+/// A bright large light: radiance 1e30 on a rectangle of 1e5 by 1e5, whose power for light
+/// selection, `pi area Le = 3e40`, is not an f32, next to a point light of power 4 pi.
+/// Choosing by power must give both finite probabilities that add up to 1, the large light
+/// almost all of it.
 #[test]
-#[ignore = "needs the scene.rs / light.rs fix described in the doc comment"]
 fn bright_large_light_does_not_make_the_builder_panic() {
     let mut b = SceneBuilder::new("bright-large", camera());
     let m = b.material(Material::diffuse(Rgb::splat(0.5)));
@@ -1372,8 +1366,15 @@ fn bright_large_light_does_not_make_the_builder_panic() {
     );
     b.point_light(Vec3::Y, Rgb::splat(1.0));
     let scene = b.build();
-    for i in 0..scene.lights.len() {
-        let pmf = scene.light_select_pmf(i, LightSelect::Power);
-        assert!(pmf.is_finite() && (0.0..=1.0).contains(&pmf), "pmf {pmf}");
-    }
+    let sampler = LightSampler::new(&scene, LightSelect::Power);
+    let pmf: Vec<f32> = (0..scene.lights.len())
+        .map(|i| sampler.pmf(Vec3::ZERO, i))
+        .collect();
+    assert!(
+        pmf.iter().all(|p| p.is_finite() && (0.0..=1.0).contains(p)),
+        "pmfs {pmf:?}"
+    );
+    assert!((pmf.iter().sum::<f32>() - 1.0).abs() < 1e-6, "pmfs {pmf:?}");
+    let large = pmf.iter().copied().fold(0.0f32, f32::max);
+    assert!(large > 1.0 - 1e-6, "pmfs {pmf:?}");
 }

@@ -3,12 +3,14 @@
 use crate::policy::{
     BsdfDirections, DirectionSampler, NoRecorder, NoTermination, Recorder, Termination,
 };
-use recursive_pt::mc_estimator::estimators::{emission_mis_weight, light_sample_mis};
+use recursive_pt::mc_estimator::estimators::light_sample_mis;
 use recursive_pt::mc_estimator::shading::Seen;
 use recursive_pt::mc_estimator::{Heuristic, ShadingPoint};
 use recursive_pt::pt_core::glam::Vec3;
 use recursive_pt::pt_core::light::LightSelect;
+use recursive_pt::pt_core::light_sampler::LightSampler;
 use recursive_pt::pt_core::material::BsdfSample;
+use recursive_pt::pt_core::params::depth_name;
 use recursive_pt::pt_core::{Integrator, Ray, Rgb, Sampler, Scene};
 
 /// Which estimators the loop combines at each vertex.
@@ -45,14 +47,14 @@ impl Sampling {
 /// with MIS weights `w_e` (emission found by the direction sample) and `w_l` (light sample)
 /// chosen by [`Sampling`]. Generic over when to stop (`T`), how to choose directions (`D`) and
 /// what to record (`R`); the defaults reproduce stage 3.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct PathTracer<T = NoTermination, D = BsdfDirections, R = NoRecorder> {
     /// Longest path kept, in bounces.
     pub max_depth: u32,
     /// Estimators combined at each vertex.
     pub sampling: Sampling,
-    /// Light selection for light sampling.
-    pub select: LightSelect,
+    /// How light sampling chooses a light.
+    pub lights: LightSampler,
     /// When to stop early.
     pub termination: T,
     /// How to continue.
@@ -62,12 +64,12 @@ pub struct PathTracer<T = NoTermination, D = BsdfDirections, R = NoRecorder> {
 }
 
 impl PathTracer {
-    /// The stage 4 default: MIS with lights chosen by power, no early termination.
-    pub fn new(max_depth: u32, sampling: Sampling) -> Self {
+    /// The stage 4 default for `scene`: lights chosen by power, no early termination.
+    pub fn new(scene: &Scene, max_depth: u32, sampling: Sampling) -> Self {
         PathTracer {
             max_depth,
             sampling,
-            select: LightSelect::Power,
+            lights: LightSampler::new(scene, LightSelect::Power),
             termination: NoTermination,
             directions: BsdfDirections,
             recorder: NoRecorder,
@@ -76,19 +78,22 @@ impl PathTracer {
 }
 
 // ANCHOR: bounce
-/// The previous vertex as emission weighting needs it: `None` for the camera and after a
-/// specular bounce (emission there must count in full).
-#[derive(Clone, Copy)]
-struct Previous {
+/// The previous vertex of a path as the weight of the emission its direction sample finds
+/// needs it; the loop keeps an `Option<Previous>`, `None` for the camera and after a
+/// specular bounce (emission found there counts in full). Public, with public fields, so
+/// that the student tree, where the functions that make and read it are exercises, has no
+/// dead code.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Previous {
     /// Its position.
-    p: Vec3,
+    pub p: Vec3,
     /// The solid-angle density with which it sampled the direction the path left it in.
-    pdf: f32,
+    pub pdf: f32,
 }
 
-/// The path leaves the vertex at `p` along the sampled direction `s`: returns the new path
-/// throughput (`beta` times `fr |cos| / pdf`, which is `s.weight`) and the vertex as the next
-/// emission's weight needs it (`None` after a specular bounce).
+/// The path leaves the vertex at `p` along the direction sample `s`: returns the path
+/// throughput `beta_{k+1}` after this bounce (`beta` is `beta_k`), and the vertex as the
+/// weight of the next emission needs it (`None` after a specular bounce).
 #[inline]
 fn bounce(beta: Rgb, p: Vec3, s: &BsdfSample) -> (Rgb, Option<Previous>) {
     // EXERCISE: path_throughput
@@ -107,11 +112,12 @@ impl<T: Termination, D: DirectionSampler, R: Recorder> PathTracer<T, D, R> {
     #[inline]
     fn emission_weight(&self, scene: &Scene, prev: Option<Previous>, seen: &Seen, wi: Vec3) -> f32 {
         // EXERCISE: emission_weight
+        use recursive_pt::mc_estimator::estimators::emission_mis_weight;
         match (self.sampling, prev) {
             (Sampling::BsdfOnly, _) | (_, None) => 1.0,
             (Sampling::NeeOnly, Some(_)) => 0.0,
             (Sampling::Mis, Some(v)) => {
-                emission_mis_weight(scene, v.p, seen, wi, v.pdf, self.select, Heuristic::Power)
+                emission_mis_weight(scene, &self.lights, v.p, seen, wi, v.pdf, Heuristic::Power)
             }
         }
         // EXERCISE_END
@@ -126,14 +132,14 @@ impl<T: Termination, D: DirectionSampler, R: Recorder> PathTracer<T, D, R> {
             Sampling::BsdfOnly => Rgb::BLACK,
             // A zero competing density makes the power heuristic weight 1: plain NEE.
             Sampling::NeeOnly => {
-                light_sample_mis(scene, sp, self.select, heuristic, |_| 0.0, sampler)
+                light_sample_mis(scene, &self.lights, sp, heuristic, |_| 0.0, sampler)
             }
             Sampling::Mis => {
                 let directions = &self.directions;
                 light_sample_mis(
                     scene,
+                    &self.lights,
                     sp,
-                    self.select,
                     heuristic,
                     |wi| directions.pdf(sp, wi),
                     sampler,
@@ -143,19 +149,11 @@ impl<T: Termination, D: DirectionSampler, R: Recorder> PathTracer<T, D, R> {
     }
 }
 
-impl<T: Termination, D: DirectionSampler, R: Recorder> Integrator for PathTracer<T, D, R> {
-    fn name(&self) -> String {
-        format!(
-            "path-{}-d{}{}{}",
-            self.sampling.name(),
-            self.max_depth,
-            self.termination.name(),
-            self.directions.name()
-        )
-    }
-
+impl<T: Termination, D: DirectionSampler, R: Recorder> PathTracer<T, D, R> {
     // ANCHOR: path_loop
-    fn li(&self, camera_ray: &Ray, scene: &Scene, sampler: &mut Sampler) -> Rgb {
+    /// One path from `camera_ray`: its radiance estimate, and what the recorder recorded
+    /// along it.
+    pub fn trace(&self, camera_ray: &Ray, scene: &Scene, sampler: &mut Sampler) -> (Rgb, R::Path) {
         let mut l = Rgb::BLACK;
         let mut beta = Rgb::WHITE;
         let mut eta_scale = 1.0;
@@ -207,18 +205,38 @@ impl<T: Termination, D: DirectionSampler, R: Recorder> Integrator for PathTracer
             eta_scale *= s.eta * s.eta;
             depth += 1;
 
-            // Possibly terminate the path early.
-            if beta.is_black()
-                || !self
-                    .termination
-                    .survive(depth, &mut beta, eta_scale, sampler)
-            {
+            // ANCHOR: roulette
+            // Possibly terminate the path with Russian roulette: end it with probability q,
+            // else divide beta by the survival probability 1 - q.
+            if beta.is_black() {
                 break;
             }
+            if let Some(q) = self.termination.q(depth, beta, eta_scale) {
+                if sampler.next_1d() < q {
+                    break;
+                }
+                beta /= 1.0 - q;
+            }
+            // ANCHOR_END: roulette
             ray = hit.spawn_ray(s.wi);
         }
-        self.recorder.finish(path);
-        l
+        (l, path)
     }
     // ANCHOR_END: path_loop
+}
+
+impl<T: Termination, D: DirectionSampler, R: Recorder> Integrator for PathTracer<T, D, R> {
+    fn name(&self) -> String {
+        format!(
+            "path-{}-d{}{}{}",
+            self.sampling.name(),
+            depth_name(self.max_depth),
+            self.termination.name(),
+            self.directions.name()
+        )
+    }
+
+    fn li(&self, ray: &Ray, scene: &Scene, sampler: &mut Sampler) -> Rgb {
+        self.trace(ray, scene, sampler).0
+    }
 }
