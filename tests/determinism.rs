@@ -100,3 +100,38 @@ fn every_stage_is_deterministic_across_thread_counts() {
     let variants: usize = stages.iter().map(|e| e.stage.variants.len()).sum();
     assert!(compared >= variants, "only {compared} renders compared");
 }
+
+/// Every sampler, and adaptive sampling, gives bit-identical images on one and on two
+/// threads, with a sample count that is not a power of two (the path tracer on
+/// `cornell-spheres`, whose glass and mirrors draw many dimensions per sample).
+#[test]
+fn every_sampler_is_deterministic_across_thread_counts() {
+    use pt_core::SamplerKind;
+    use pt_core::render::Adaptive;
+    let scene = builtin::cornell_spheres();
+    let adaptive = Some(Adaptive::new(0.2, 2).expect("valid"));
+    let cases = SamplerKind::ALL
+        .map(|sampler| (sampler, None))
+        .into_iter()
+        .chain([(SamplerKind::Sobol, adaptive)]);
+    for (sampler, adaptive) in cases {
+        let settings = |threads| RenderSettings {
+            threads,
+            seed: 5,
+            sampler,
+            adaptive,
+            ..RenderSettings::new(20, 18, 6)
+        };
+        let render = |threads| {
+            pt_tests::render_stage(
+                "russian-roulette",
+                "--max-depth 8",
+                &scene,
+                &settings(threads),
+            )
+        };
+        let (a, b) = (render(1), render(2));
+        assert_eq!(a.film, b.film, "{sampler} {adaptive:?}");
+        assert_eq!(a.stats.rays, b.stats.rays, "{sampler} {adaptive:?}");
+    }
+}

@@ -173,3 +173,43 @@ fn envmap_floor_reflects_the_upper_hemisphere() {
         check_mean(t, &scene, (8, 8, 256, 5), expected, what);
     });
 }
+
+/// Every sampler, at a sample count that is not a power of two (the stratified one
+/// stratifying over it), gives the known answers of the closed furnace (albedo 0.9, 5
+/// bounces: 4x4 pixels at 100 spp) and of the plane light (8x8 at 100 spp) with the last
+/// stage's default variant; same tolerance as above.
+#[test]
+fn every_sampler_gives_the_known_answers() {
+    use pt_core::SamplerKind;
+    let Some(last) = pt_tests::checked_stages().last() else {
+        return;
+    };
+    let stage = &last.stage;
+    if stage.transport != Transport::Full {
+        return; // the per-stage suites above run the earlier stages with the default sampler
+    }
+    let furnace = builtin::load("furnace-closed:albedo=0.9").expect("valid parameters");
+    let plane = known::plane_light_below_the_light();
+    let cases = [
+        (&furnace, 4, known::closed_furnace_answer(0.9, 5)),
+        (&plane, 8, known::plane_light_answer()),
+    ];
+    for sampler in SamplerKind::ALL {
+        for (scene, size, expected) in cases {
+            let settings = RenderSettings {
+                seed: 7,
+                sampler,
+                ..RenderSettings::new(size, size, 100)
+            };
+            let mut t = pt_tests::technique(stage.name, "--max-depth 5", scene)
+                .unwrap_or_else(|e| panic!("{}: {e}", stage.name));
+            let r = t.render(scene, &settings, &|_| {});
+            let (mean, se) = r.film.mean_with_standard_error();
+            assert!(
+                (mean - expected).abs() <= 4.0 * se + 1e-4 * expected,
+                "{sampler} on {}: {mean} +- {se} vs {expected}",
+                scene.name
+            );
+        }
+    }
+}

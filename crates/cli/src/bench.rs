@@ -7,6 +7,7 @@ use crate::plot::{LogLogPlot, Series};
 use crate::reference::{self, REFERENCE_SEED, REFERENCE_STAGE};
 use crate::render_cmd::ClockArg;
 use crate::report::{advance, progress_bar};
+use crate::sampling::SamplingArgs;
 use crate::stages;
 use clap::Args;
 use pt_core::Scene;
@@ -69,6 +70,10 @@ pub struct BenchArgs {
     /// the process's CPU time per worker thread (fair while other programs load the machine).
     #[arg(long, value_enum, default_value_t = ClockArg::Wall)]
     pub clock: ClockArg,
+    /// The sample generator and adaptive sampling of every variant; a variant may give its
+    /// own (`"russian-roulette --sampler independent"`).
+    #[command(flatten)]
+    pub sampling: SamplingArgs,
 }
 
 /// One variant's medians over its runs.
@@ -76,8 +81,10 @@ pub struct BenchArgs {
 pub struct Row {
     /// The variant as given.
     pub variant: String,
-    /// Samples per pixel rendered.
+    /// Samples per pixel rendered (with adaptive sampling: the most any pixel took).
     pub spp: u32,
+    /// Samples per pixel on average over the image.
+    pub mean_spp: f64,
     /// Seconds of the render on the bench's clock.
     pub seconds: f64,
     /// Wall-clock seconds of the render.
@@ -117,8 +124,10 @@ pub struct Variant {
     pub text: String,
     /// The stage's name.
     pub stage: &'static str,
-    /// Its options.
+    /// Its stage options.
     pub given: Vec<(String, String)>,
+    /// Its sampler and adaptive sampling options.
+    pub sampling: SamplingArgs,
 }
 
 /// The median of `values` (the mean of the middle two for an even count).
@@ -156,7 +165,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     if width == 0 || height == 0 || args.repeat == 0 {
         return Err(usage("--width, --height and --repeat must be at least 1"));
     }
-    let variants = parse_variants(&args.variants, &scene)?;
+    let variants = parse_variants_with(&args.variants, &scene, &args.sampling)?;
     let reference = match &args.reference {
         Some(path) => {
             let (r, w, h) = reference::read(path)?;
@@ -279,7 +288,7 @@ pub fn measure_variants(
         for &fraction in fractions {
             let mut runs = Vec::new();
             for r in 0..plan.repeat {
-                let settings = RenderSettings {
+                let settings = v.sampling.apply(RenderSettings {
                     threads: plan.threads,
                     clock: plan.clock,
                     ..plan.budget.settings(
@@ -288,7 +297,7 @@ pub fn measure_variants(
                         plan.height,
                         plan.seed + u64::from(r),
                     )
-                };
+                })?;
                 let rendered = stages::render(v.stage, &v.given, scene, &settings, &|f| {
                     advance(&bar, (done + f) / total)
                 })?;
@@ -357,13 +366,29 @@ impl Budget {
 
 /// Splits each `"STAGE OPTIONS"` and checks it builds for the scene.
 pub fn parse_variants(texts: &[String], scene: &Scene) -> Result<Vec<Variant>, CliError> {
+    parse_variants_with(texts, scene, &SamplingArgs::default())
+}
+
+/// [`parse_variants`] with `sampling` for the variants that do not give their own sampling
+/// options.
+pub fn parse_variants_with(
+    texts: &[String],
+    scene: &Scene,
+    sampling: &SamplingArgs,
+) -> Result<Vec<Variant>, CliError> {
     texts
         .iter()
         .map(|text| {
             let text = text.trim();
             let (stage, options) = text.split_once(char::is_whitespace).unwrap_or((text, ""));
             let entry = stages::find(stage)?;
-            let given = reference::options(stage, options)?;
+            let mut given = reference::options(stage, options)?;
+            let sampling = sampling
+                .take_from(&mut given)
+                .map_err(|e| usage(format!("--variant \"{text}\": {e}")))?;
+            sampling
+                .apply(RenderSettings::new(1, 1, 1))
+                .map_err(|e| usage(format!("--variant \"{text}\": {e}")))?;
             entry
                 .stage
                 .technique(&given, scene)
@@ -372,6 +397,7 @@ pub fn parse_variants(texts: &[String], scene: &Scene) -> Result<Vec<Variant>, C
                 text: text.to_string(),
                 stage: entry.stage.name,
                 given,
+                sampling,
             })
         })
         .collect()
@@ -439,6 +465,7 @@ fn measure(variant: &str, render: &pt_core::render::Render, reference: &Referenc
     Row {
         variant: variant.to_string(),
         spp: render.stats.spp,
+        mean_spp: render.stats.samples as f64 / render.film.pixels.len().max(1) as f64,
         seconds,
         wall_seconds: render.stats.wall_seconds,
         cpu_seconds: render.stats.cpu_seconds,
@@ -457,6 +484,7 @@ fn medians(runs: Vec<Row>) -> Row {
     Row {
         variant: runs[0].variant.clone(),
         spp: column(|r| f64::from(r.spp)).round() as u32,
+        mean_spp: column(|r| r.mean_spp),
         seconds: column(|r| r.seconds),
         wall_seconds: column(|r| r.wall_seconds),
         cpu_seconds: column(|r| r.cpu_seconds),
@@ -480,7 +508,11 @@ pub fn table_md(rows: &[Row]) -> String {
             s,
             "| {} | {} | {:.3} | {:.3} | {:.3} | {:.4e} | {:.4e} | {} | {} | {:.2} |",
             r.variant,
-            r.spp,
+            if (r.mean_spp - f64::from(r.spp)).abs() < 0.5 {
+                r.spp.to_string()
+            } else {
+                format!("{} (mean {:.1})", r.spp, r.mean_spp)
+            },
             r.seconds,
             r.samples_per_second * 1e-6,
             r.rays_per_second * 1e-6,

@@ -15,6 +15,7 @@ pub mod plot;
 pub mod reference;
 pub mod render_cmd;
 pub mod report;
+pub mod sampling;
 pub mod scenes;
 pub mod stages;
 pub mod tour;

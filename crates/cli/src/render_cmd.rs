@@ -2,6 +2,7 @@
 
 use crate::error::{CliError, usage};
 use crate::report::{Stats, advance, progress_bar};
+use crate::sampling::SamplingArgs;
 use crate::scenes;
 use crate::stages;
 use clap::Args;
@@ -56,6 +57,9 @@ pub struct RenderArgs {
     /// CPU time per worker thread (fair on a machine other programs load).
     #[arg(long, value_enum, default_value_t = ClockArg::Wall)]
     pub clock: ClockArg,
+    /// The sample generator and adaptive sampling.
+    #[command(flatten)]
+    pub sampling: SamplingArgs,
 }
 
 /// `--clock` on the command line.
@@ -96,7 +100,9 @@ pub fn run(args: &RenderArgs, given: &[(String, String)]) -> Result<(), CliError
         threads: args.threads,
         time_limit: args.time,
         clock: args.clock.into(),
+        ..RenderSettings::new(1, 1, 1)
     };
+    let settings = args.sampling.apply(settings)?;
     if settings.width == 0 || settings.height == 0 || settings.spp == 0 {
         return Err(usage("--width, --height and --spp must be at least 1"));
     }

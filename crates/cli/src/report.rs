@@ -43,10 +43,16 @@ pub struct Stats<'a> {
     pub width: u32,
     /// Image height.
     pub height: u32,
-    /// Samples per pixel rendered.
+    /// Samples per pixel rendered (with adaptive sampling: the most any pixel took).
     pub spp: u32,
+    /// Samples per pixel on average over the image.
+    pub mean_spp: f64,
     /// Seed.
     pub seed: u64,
+    /// The sample generator (`independent`, `stratified`, `sobol`).
+    pub sampler: &'static str,
+    /// Adaptive sampling's target relative error, or `null` without adaptive sampling.
+    pub target_relerr: Option<f64>,
     /// Maximum path depth in bounces (`"unlimited"`), or `null` for stages without one.
     pub max_depth: serde_json::Value,
     /// Every parameter of the stage with the value used.
@@ -102,7 +108,11 @@ impl<'a> Stats<'a> {
             width: settings.width,
             height: settings.height,
             spp: st.spp,
+            mean_spp: st.samples as f64
+                / (f64::from(settings.width) * f64::from(settings.height)).max(1.0),
             seed: settings.seed,
+            sampler: settings.sampler.name(),
+            target_relerr: settings.adaptive.map(|a| a.target_relerr),
             max_depth,
             params: params.iter().map(|(n, v)| (n, v.to_string())).collect(),
             threads: settings.threads,

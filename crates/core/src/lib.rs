@@ -53,6 +53,6 @@ pub use estimate::Estimate;
 pub use glam;
 pub use integrator::Integrator;
 pub use ray::Ray;
-pub use sampler::Sampler;
+pub use sampler::{PixelSamples, Sampler, SamplerKind};
 pub use scene::{Hit, Scene, SceneBuilder};
 pub use technique::{PerSample, Stage, Technique};

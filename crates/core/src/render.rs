@@ -14,7 +14,7 @@ use crate::film::{Film, PixelStats};
 use crate::filter::Filter;
 use crate::integrator::Integrator;
 use crate::ray::Ray;
-use crate::sampler::Sampler;
+use crate::sampler::{PixelSamples, Sampler, SamplerKind};
 use crate::scene::Scene;
 use crate::stats::{self, RayCounts};
 use glam::Vec2;
@@ -47,6 +47,67 @@ pub struct RenderSettings {
     pub time_limit: Option<f64>,
     /// The clock of `time_limit` and of [`RenderStats::seconds`].
     pub clock: Clock,
+    /// The sample generator.
+    pub sampler: SamplerKind,
+    /// Stop sampling each pixel once its estimated relative error is small enough
+    /// ([`Adaptive`]); `None` gives every pixel the same samples.
+    pub adaptive: Option<Adaptive>,
+}
+
+/// Adaptive sampling: after `min_spp` samples, and then after each pass (passes double the
+/// samples taken), a pixel whose estimated relative standard error
+/// `e = (sum_c s_c / 3) / sqrt(m^2 + 0.01)` is at most `target_relerr` takes no more samples.
+/// Here `s_c` is the standard error of channel `c`'s mean (from the film's per-pixel
+/// variance), `m` the mean over the channels, and the `0.01` is relMSE's floor for dark
+/// pixels. The mean of the channels' standard errors bounds the standard error of their mean
+/// whatever their correlation. See docs/sampling.md for what the stopping rule does to bias.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Adaptive {
+    /// The relative standard error at which a pixel stops.
+    pub target_relerr: f64,
+    /// Samples every pixel takes before its error is first estimated (at least 2).
+    pub min_spp: u32,
+}
+
+/// Why adaptive sampling settings were refused.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum AdaptiveError {
+    /// The target is not a positive finite number.
+    #[error("--target-relerr {0}: must be a positive number")]
+    Target(f64),
+    /// Fewer than 2 samples cannot estimate a variance.
+    #[error("--min-spp {0}: must be at least 2 (a variance needs two samples)")]
+    MinSpp(u32),
+}
+
+impl Adaptive {
+    /// Checked settings: `target_relerr > 0` and finite, `min_spp >= 2`.
+    pub fn new(target_relerr: f64, min_spp: u32) -> Result<Self, AdaptiveError> {
+        if !(target_relerr.is_finite() && target_relerr > 0.0) {
+            return Err(AdaptiveError::Target(target_relerr));
+        }
+        if min_spp < 2 {
+            return Err(AdaptiveError::MinSpp(min_spp));
+        }
+        Ok(Adaptive {
+            target_relerr,
+            min_spp,
+        })
+    }
+
+    /// The estimated relative standard error of a pixel's mean (see [`Adaptive`]).
+    pub fn relative_error(p: &PixelStats) -> f64 {
+        let var = p.variance_of_mean();
+        let mean = p.mean();
+        let s = var.iter().map(|v| v.max(0.0).sqrt()).sum::<f64>() / 3.0;
+        let m = mean.iter().sum::<f64>() / 3.0;
+        s / (m * m + 0.01).sqrt()
+    }
+
+    /// Whether a pixel has taken enough samples.
+    pub fn converged(&self, p: &PixelStats) -> bool {
+        p.count() >= u64::from(self.min_spp) && Self::relative_error(p) <= self.target_relerr
+    }
 }
 
 /// How the seconds of a render are counted.
@@ -122,6 +183,8 @@ impl RenderSettings {
             threads: 0,
             time_limit: None,
             clock: Clock::Wall,
+            sampler: SamplerKind::default(),
+            adaptive: None,
         }
     }
 }
@@ -183,6 +246,7 @@ pub struct Renderer {
     camera: Camera,
     filter: Filter,
     tiles: Vec<(u32, u32)>,
+    samples: PixelSamples,
     pool: rayon::ThreadPool,
 }
 
@@ -201,6 +265,7 @@ impl Renderer {
             camera: Camera::new(&scene.camera, s.width, s.height),
             filter: scene.filter,
             tiles,
+            samples: PixelSamples::new(s.sampler, s.spp),
             pool: rayon::ThreadPoolBuilder::new()
                 .num_threads(s.threads)
                 .build()
@@ -215,9 +280,7 @@ impl Renderer {
 
     /// Adds samples `samples` (indices, the same in every pixel) to every pixel of `film`.
     ///
-    /// Each tile gets a fresh state from `new_tile`; `li(state, ray, sampler)` estimates the
-    /// radiance along a camera ray; the tiles' states are returned in tile order (row-major),
-    /// so merging them in that order is deterministic. `tile_done` is called after each tile.
+    /// The same as [`Renderer::pass_where`] with every pixel active.
     ///
     /// # Panics
     /// If `film` does not have the renderer's resolution.
@@ -234,8 +297,37 @@ impl Renderer {
         N: Fn() -> S + Sync,
         L: Fn(&mut S, &Ray, &mut Sampler) -> Rgb + Sync,
     {
+        self.pass_where(film, samples, None, new_tile, li, tile_done)
+    }
+
+    /// Adds samples `samples` (indices, the same in every pixel) to the pixels of `film` that
+    /// `active` marks (row-major, one flag per pixel; `None`: every pixel).
+    ///
+    /// Each tile gets a fresh state from `new_tile`; `li(state, ray, sampler)` estimates the
+    /// radiance along a camera ray; the tiles' states are returned in tile order (row-major),
+    /// so merging them in that order is deterministic. `tile_done` is called after each tile.
+    ///
+    /// # Panics
+    /// If `film` (or `active`) does not have the renderer's resolution.
+    pub fn pass_where<S, N, L>(
+        &self,
+        film: &mut Film,
+        samples: Range<u32>,
+        active: Option<&[bool]>,
+        new_tile: N,
+        li: L,
+        tile_done: &(dyn Fn() + Sync),
+    ) -> (Vec<S>, PassStats)
+    where
+        S: Send,
+        N: Fn() -> S + Sync,
+        L: Fn(&mut S, &Ray, &mut Sampler) -> Rgb + Sync,
+    {
         let s = &self.settings;
         assert_eq!((film.width, film.height), (s.width, s.height), "film size");
+        if let Some(a) = active {
+            assert_eq!(a.len(), film.pixels.len(), "one activity flag per pixel");
+        }
         let film_ref = &*film;
         let results: Vec<TileResult<S>> = self.pool.install(|| {
             self.tiles
@@ -250,8 +342,10 @@ impl Renderer {
                         for x in x0..x0 + w {
                             let pixel_index = y as u64 * s.width as u64 + x as u64;
                             let mut px = film_ref.pixels[pixel_index as usize];
-                            for i in samples.clone() {
-                                let mut sampler = Sampler::new(s.seed, pixel_index, i as u64);
+                            let on = active.is_none_or(|a| a[pixel_index as usize]);
+                            for i in samples.clone().filter(|_| on) {
+                                let mut sampler =
+                                    self.samples.sampler(s.seed, pixel_index, u64::from(i));
                                 let film_pos = Vec2::new(x as f32, y as f32)
                                     + self.filter.sample(&mut sampler);
                                 let ray = self.camera.ray(film_pos, sampler.next_2d());
@@ -309,6 +403,10 @@ struct TileResult<S> {
 /// pass, or, with a time limit, in passes (1 sample per pixel first, then as many as the
 /// time left allows, at most doubling) until the time is up or `spp` is reached.
 ///
+/// With [`Adaptive`] sampling the first pass takes `min_spp` samples and each later pass at
+/// most doubles the samples, adding them only to the pixels that have not yet converged;
+/// the render stops when every pixel has converged, `spp` is reached or the time is up.
+///
 /// The result is bit-identical for any thread count: every sample draws from its own
 /// [`Sampler`] stream, and each pixel's samples are accumulated in sample order.
 pub fn render<I: Integrator + ?Sized>(
@@ -321,47 +419,66 @@ pub fn render<I: Integrator + ?Sized>(
     let renderer = Renderer::new(scene, settings);
     let mut film = Film::new(settings.width, settings.height);
     let mut stats = RenderStats::default();
-    let tiles_done = AtomicUsize::new(0);
+    let mut active = settings.adaptive.map(|_| vec![true; film.pixels.len()]);
+    let mut active_pixels = film.pixels.len() as u64;
+    let first = settings.adaptive.map_or(1, |a| a.min_spp);
     let mut done = 0u32;
-    while done < settings.spp {
-        let n = match settings.time_limit {
-            None => settings.spp,
-            Some(limit) => {
-                let elapsed = watch.seconds();
-                if done > 0 {
-                    let per_sample = elapsed / f64::from(done);
-                    let affordable = ((limit - elapsed) / per_sample).floor();
+    while done < settings.spp && active_pixels > 0 {
+        let n = if done == 0 {
+            match (settings.time_limit, settings.adaptive) {
+                (None, None) => settings.spp,
+                _ => first,
+            }
+        } else {
+            match settings.time_limit {
+                None => done,
+                Some(limit) => {
+                    let elapsed = watch.seconds();
+                    let per_sample = elapsed / stats.samples.max(1) as f64;
+                    let affordable =
+                        ((limit - elapsed) / per_sample / active_pixels as f64).floor();
                     if affordable < 1.0 {
                         break;
                     }
-                    (affordable as u32).min(done)
-                } else {
-                    1
+                    (affordable.min(f64::from(u32::MAX)) as u32).min(done)
                 }
             }
         }
         .min(settings.spp - done);
-        let tile_count = renderer.tile_count();
+        let tile_count = renderer.tile_count() as f64;
+        let tiles_done = AtomicUsize::new(0);
         let tile_done = || {
             let t = tiles_done.fetch_add(1, Ordering::Relaxed) + 1;
             progress(match settings.time_limit {
-                None => t as f64 / tile_count as f64,
+                None => {
+                    (f64::from(done) + f64::from(n) * t as f64 / tile_count)
+                        / f64::from(settings.spp)
+                }
                 Some(limit) => (watch.seconds() / limit).min(1.0),
             });
         };
-        let (_, pass) = renderer.pass(
+        let (_, pass) = renderer.pass_where(
             &mut film,
             done..done + n,
+            active.as_deref(),
             || (),
             |_, ray, sampler| integrator.li(ray, scene, sampler),
             &tile_done,
         );
         stats.rays += pass.rays;
         stats.nonfinite_samples += pass.nonfinite_samples;
+        stats.samples += active_pixels * u64::from(n);
         done += n;
+        if let (Some(adaptive), Some(active)) = (&settings.adaptive, &mut active) {
+            for (on, p) in active.iter_mut().zip(&film.pixels) {
+                if *on && adaptive.converged(p) {
+                    *on = false;
+                    active_pixels -= 1;
+                }
+            }
+        }
     }
     stats.spp = done;
-    stats.samples = u64::from(settings.width) * u64::from(settings.height) * u64::from(done);
     (stats.seconds, stats.wall_seconds, stats.cpu_seconds) = watch.read();
     Render { film, stats }
 }
@@ -373,26 +490,65 @@ mod tests {
     use crate::integrator::{Aov, DebugIntegrator};
 
     /// An image rendered in passes of 1, 2 and 5 samples equals the one rendered in one pass
-    /// of 8, bit for bit.
+    /// of 8, bit for bit, with every sampler (the stratified one stratifies over the 8).
     #[test]
     fn passes_add_up_to_one_render() {
         let scene = builtin::load("cornell").expect("built-in");
-        let settings = RenderSettings::new(20, 18, 8);
-        let integrator = DebugIntegrator { aov: Aov::Normals };
-        let whole = render(&scene, &integrator, &settings, &|_| {});
-        let renderer = Renderer::new(&scene, &settings);
-        let mut film = Film::new(20, 18);
-        for samples in [0..1, 1..3, 3..8] {
-            renderer.pass(
-                &mut film,
-                samples,
-                || (),
-                |_, ray, sampler| integrator.li(ray, &scene, sampler),
-                &|| {},
-            );
+        for sampler in SamplerKind::ALL {
+            let settings = RenderSettings {
+                sampler,
+                ..RenderSettings::new(20, 18, 8)
+            };
+            let integrator = DebugIntegrator { aov: Aov::Normals };
+            let whole = render(&scene, &integrator, &settings, &|_| {});
+            let renderer = Renderer::new(&scene, &settings);
+            let mut film = Film::new(20, 18);
+            for samples in [0..1, 1..3, 3..8] {
+                renderer.pass(
+                    &mut film,
+                    samples,
+                    || (),
+                    |_, ray, sampler| integrator.li(ray, &scene, sampler),
+                    &|| {},
+                );
+            }
+            assert_eq!(film, whole.film, "{sampler}");
+            assert_eq!(whole.stats.spp, 8);
         }
-        assert_eq!(film, whole.film);
-        assert_eq!(whole.stats.spp, 8);
+    }
+
+    /// Adaptive sampling: with a target no pixel can miss, every pixel stops at the minimum;
+    /// with one no pixel can meet, every pixel of the distance image (each sample sees a
+    /// different distance) takes all samples (5 passes: 4, 4, 8, 16, 32 of the 64); in the
+    /// albedo image, pixels inside a flat wall (all samples equal, no error) stop at the
+    /// minimum and pixels on an edge between walls go on.
+    #[test]
+    fn adaptive_sampling_stops_pixels_by_their_error() {
+        let scene = builtin::load("cornell").expect("built-in");
+        let counts = |target, aov| {
+            let settings = RenderSettings {
+                adaptive: Some(Adaptive::new(target, 4).expect("valid")),
+                ..RenderSettings::new(12, 10, 64)
+            };
+            let r = render(&scene, &DebugIntegrator { aov }, &settings, &|_| {});
+            let counts: Vec<u64> = r.film.pixels.iter().map(PixelStats::count).collect();
+            assert_eq!(r.stats.samples, counts.iter().sum::<u64>());
+            counts
+        };
+        assert!(counts(1e9, Aov::Normals).iter().all(|&c| c == 4));
+        assert!(counts(1e-9, Aov::Distance).iter().all(|&c| c == 64));
+        let albedo = counts(1e-9, Aov::Albedo);
+        assert!(albedo.contains(&4) && albedo.contains(&64), "{albedo:?}");
+    }
+
+    #[test]
+    fn bad_adaptive_settings_name_the_value() {
+        let e = Adaptive::new(0.0, 16).unwrap_err().to_string();
+        assert!(e.contains("--target-relerr 0"), "{e}");
+        let e = Adaptive::new(f64::NAN, 16).unwrap_err().to_string();
+        assert!(e.contains("NaN"), "{e}");
+        let e = Adaptive::new(0.1, 1).unwrap_err().to_string();
+        assert!(e.contains("--min-spp 1"), "{e}");
     }
 
     /// A time limit stops a render early, after at least one sample per pixel.
