@@ -4,6 +4,11 @@
 //! - `cornell`: the built-in Cornell box (18 parallelograms).
 //! - `sphere-mesh`: the Cornell walls and light around `TriangleMesh::uv_sphere(256, 256, 0.05)`
 //!   (130k triangles).
+//! - `mesh-1m`: the same around `uv_sphere(708, 708, 0.05)` (1.0M triangles), the size where
+//!   the BVH's build time and memory traffic matter.
+//!
+//! `bvh-build` times `Bvh::build` over the boxes of `mesh-1m`'s primitives (criterion reports
+//! primitives/s).
 //!
 //! For each scene the rays are generated once, outside the timed loops, from a fixed seed:
 //! camera rays through jittered pixel positions of a 256 x 256 image, plus one
@@ -27,7 +32,9 @@
 use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{BenchmarkId, Criterion, Throughput};
 use glam::{Affine3A, Vec2, Vec3};
+use pt_core::aabb::Aabb;
 use pt_core::builtin;
+use pt_core::bvh::Bvh;
 use pt_core::camera::Camera;
 use pt_core::frame::Frame;
 use pt_core::light::{Light, LightPoint};
@@ -45,10 +52,10 @@ const RES: u32 = 256;
 /// Seed of all random numbers.
 const SEED: u64 = 0x7261_7973;
 
-/// The Cornell box's walls and light around a 130k-triangle bumpy sphere.
-fn sphere_mesh_scene() -> Scene {
+/// The Cornell box's walls and light around a bumpy sphere of `2 rings^2` triangles.
+fn sphere_mesh_scene(name: &str, rings: u32) -> Scene {
     let cornell = builtin::cornell();
-    let mut b = SceneBuilder::new("sphere-mesh", cornell.camera);
+    let mut b = SceneBuilder::new(name, cornell.camera);
     let white = b.material(Material::diffuse(Rgb::splat(0.7)));
     // The Cornell box's first six primitives in input order are the walls and the light;
     // take every parallelogram spanning the box (walls) or emitting (light) from the built
@@ -73,14 +80,14 @@ fn sphere_mesh_scene() -> Scene {
             b.shape(p.shape, white, emission);
         }
     }
-    let mesh = TriangleMesh::uv_sphere(256, 256, 0.05).transformed(
+    let mesh = TriangleMesh::uv_sphere(rings, rings, 0.05).transformed(
         &Affine3A::from_scale_rotation_translation(
             Vec3::splat(0.55),
             glam::Quat::from_rotation_y(0.4),
             Vec3::new(0.0, -0.4, 0.0),
         ),
     );
-    assert!(mesh.indices.len() >= 100_000);
+    assert!(mesh.indices.len() >= rings as usize * rings as usize);
     b.mesh(&mesh, white, None);
     b.build()
 }
@@ -201,13 +208,33 @@ fn bench_scene<M: Measurement>(c: &mut Criterion<M>, name: &str, scene: &Scene) 
 fn rays<M: Measurement>(c: &mut Criterion<M>) {
     let cornell = builtin::cornell();
     bench_scene(c, "cornell", &cornell);
-    let mesh = sphere_mesh_scene();
-    println!(
-        "sphere-mesh: {} primitives, {} BVH nodes",
-        mesh.prims.len(),
-        mesh.bvh_nodes()
-    );
-    bench_scene(c, "sphere-mesh", &mesh);
+    for (name, rings) in [("sphere-mesh", 256), ("mesh-1m", 708)] {
+        let mesh = sphere_mesh_scene(name, rings);
+        println!(
+            "{name}: {} primitives, {} BVH nodes",
+            mesh.prims.len(),
+            mesh.bvh_nodes()
+        );
+        bench_scene(c, name, &mesh);
+        if name == "mesh-1m" {
+            bench_build(c, &mesh);
+        }
+    }
+}
+
+/// `Bvh::build` over the boxes of `scene`'s primitives.
+fn bench_build<M: Measurement>(c: &mut Criterion<M>, scene: &Scene) {
+    let boxes: Vec<Aabb> = scene.prims.iter().map(|p| p.shape.bounds()).collect();
+    let mut group = c.benchmark_group("bvh-build");
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(20));
+    group.throughput(Throughput::Elements(boxes.len() as u64));
+    group.bench_function(BenchmarkId::new("mesh-1m", boxes.len()), |b| {
+        b.iter(|| Bvh::build(black_box(&boxes)).node_count())
+    });
+    group.finish();
 }
 
 /// The calling thread's on-CPU time in nanoseconds, if the kernel reports it.
