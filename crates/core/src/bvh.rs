@@ -3,6 +3,7 @@
 use crate::aabb::Aabb;
 use crate::ray::{Ray, gamma};
 use glam::Vec3;
+use std::mem::MaybeUninit;
 
 /// One BVH node, 32 bytes.
 ///
@@ -110,7 +111,9 @@ impl Bvh {
             return false;
         }
         let rd = RayData::new(ray);
-        let mut stack = [(0u32, 0.0f32); STACK];
+        // Uninitialised: zeroing 512 bytes was a `memset` per ray, 2% of a Cornell-box render's
+        // instructions (callgrind).
+        let mut stack = [MaybeUninit::<(u32, f32)>::uninit(); STACK];
         let mut sp = 0usize;
         let mut found = false;
         let root = &self.nodes[0];
@@ -141,7 +144,7 @@ impl Bvh {
                 };
                 if t_near != f32::INFINITY {
                     if t_far != f32::INFINITY {
-                        stack[sp] = (far as u32, t_far);
+                        stack[sp].write((far as u32, t_far));
                         sp += 1;
                     }
                     current = near;
@@ -154,7 +157,9 @@ impl Bvh {
                     return found;
                 }
                 sp -= 1;
-                let (n, t) = stack[sp];
+                // SAFETY: every entry below `sp` was written by the push above before `sp`
+                // passed it.
+                let (n, t) = unsafe { stack[sp].assume_init() };
                 if t < ray.t_max {
                     current = n as usize;
                     break;

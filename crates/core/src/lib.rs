@@ -23,6 +23,7 @@ pub mod envmap;
 pub mod estimate;
 pub mod film;
 pub mod filter;
+pub mod flat;
 pub mod frame;
 pub mod image_io;
 pub mod integrator;

@@ -63,6 +63,18 @@ pub struct SurfacePoint {
     pub error: f32,
 }
 
+/// What a shape's surface points and area density need that depends on the shape alone,
+/// from [`Shape::constants`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShapeConstants {
+    /// Unit normal of a planar shape (unused for spheres).
+    pub n: Vec3,
+    /// The part of a planar shape's point error bound that depends on its edges only.
+    pub edge_error: f32,
+    /// `1 / area`, infinite for a shape of zero area.
+    pub inv_area: f32,
+}
+
 impl Shape {
     /// An axis-aligned box around the shape: the smallest one through its rounded corners,
     /// grown by one ulp so that it contains the exact shape.
@@ -104,11 +116,45 @@ impl Shape {
         }
     }
 
+    /// What surface points and densities on the shape need of it alone, for
+    /// [`Shape::surface_point_with`] and [`Shape::sample_area_with`]; a scene computes it once
+    /// per primitive.
+    pub fn constants(&self) -> ShapeConstants {
+        let inv_area = 1.0 / self.area();
+        match *self {
+            Shape::Triangle { e1, e2, .. } | Shape::Parallelogram { e1, e2, .. } => {
+                let (n, edge_error) = planar_constants(e1, e2);
+                ShapeConstants {
+                    n,
+                    edge_error,
+                    inv_area,
+                }
+            }
+            Shape::Sphere { .. } => ShapeConstants {
+                n: Vec3::Z,
+                edge_error: 0.0,
+                inv_area,
+            },
+        }
+    }
+
     /// The surface point of a [`ShapeHit`] of `ray`.
     pub fn surface_point(&self, ray: &Ray, hit: &ShapeHit) -> SurfacePoint {
+        self.surface_point_with(&self.constants(), ray, hit)
+    }
+
+    /// [`Shape::surface_point`] with the shape's [`constants`](Shape::constants) given:
+    /// the same point, bit for bit.
+    #[inline]
+    pub fn surface_point_with(
+        &self,
+        c: &ShapeConstants,
+        ray: &Ray,
+        hit: &ShapeHit,
+    ) -> SurfacePoint {
         match *self {
             Shape::Triangle { p0, e1, e2 } | Shape::Parallelogram { p0, e1, e2 } => {
-                planar_point(p0, e1, e2, hit.uv)
+                planar_point(p0, e1, e2, c, hit.uv)
             }
             Shape::Sphere { center, radius } => sphere_point(center, radius, ray.at(hit.t)),
         }
@@ -117,11 +163,18 @@ impl Shape {
     /// A point uniformly distributed over the surface; `pdf` is `1 / area` (0 where that is not
     /// a finite float: a shape of zero or subnormal area).
     pub fn sample_area(&self, u: Vec2) -> Sample<SurfacePoint> {
+        self.sample_area_with(&self.constants(), u)
+    }
+
+    /// [`Shape::sample_area`] with the shape's [`constants`](Shape::constants) given: the same
+    /// sample, bit for bit.
+    #[inline]
+    pub fn sample_area_with(&self, c: &ShapeConstants, u: Vec2) -> Sample<SurfacePoint> {
         let value = match *self {
             Shape::Triangle { p0, e1, e2 } => {
-                planar_point(p0, e1, e2, sampling::square_to_uniform_triangle(u))
+                planar_point(p0, e1, e2, c, sampling::square_to_uniform_triangle(u))
             }
-            Shape::Parallelogram { p0, e1, e2 } => planar_point(p0, e1, e2, u),
+            Shape::Parallelogram { p0, e1, e2 } => planar_point(p0, e1, e2, c, u),
             Shape::Sphere { center, radius } => sphere_point(
                 center,
                 radius,
@@ -131,7 +184,7 @@ impl Shape {
         // A shape of zero area, or one so small that `1 / area` overflows (a sliver of size
         // 1e-16), has no density f32 can hold: pdf 0, no usable sample. (The infinite pdf it
         // had became NaN once multiplied by a distance of 0.)
-        let pdf = 1.0 / self.area();
+        let pdf = c.inv_area;
         Sample {
             value,
             pdf: if pdf.is_finite() { pdf } else { 0.0 },
@@ -189,7 +242,7 @@ fn intersect_planar(p0: Vec3, e1: Vec3, e2: Vec3, triangle: bool, ray: &Ray) -> 
 
 /// The smallest `|t numerator|` used: `2^-125`, twice the smallest normal float, so that the
 /// terms it sums, where they matter, are normal floats with their full precision.
-const T_NUM_MIN: f32 = f32::from_bits(2 << 23);
+pub(crate) const T_NUM_MIN: f32 = f32::from_bits(2 << 23);
 
 /// Planar shapes whose edges make an angle with `sin` below this are degenerate: never hit.
 ///
@@ -209,7 +262,7 @@ const MIN_SIN_ANGLE: f32 = gamma(6);
 // Not inlined: it runs only for a candidate hit, and inlined into the BVH's loop its f64
 // code slowed the Cornell box's rays by 40% (benches/rays.rs).
 #[inline(never)]
-fn is_degenerate(e1: Vec3, e2: Vec3) -> bool {
+pub(crate) fn is_degenerate(e1: Vec3, e2: Vec3) -> bool {
     let (a, b) = (e1.as_dvec3(), e2.as_dvec3());
     let min_sin = MIN_SIN_ANGLE as f64;
     a.cross(b).length_squared() <= min_sin * min_sin * a.length_squared() * b.length_squared()
@@ -229,10 +282,26 @@ fn is_degenerate(e1: Vec3, e2: Vec3) -> bool {
 /// ([`length`], [`direction`]): at scale 1e10 the squared length of `e1 x e2` overflowed, and
 /// `normalize` returned the zero vector as the normal. A zero-area shape (which
 /// [`intersect_planar`] never reports) still gets a finite unit normal.
-fn planar_point(p0: Vec3, e1: Vec3, e2: Vec3, uv: Vec2) -> SurfacePoint {
+///
+/// The parts that depend on the shape alone, the normal and the edge term of `error`, come
+/// from [`planar_constants`] through `c`.
+#[inline]
+fn planar_point(p0: Vec3, e1: Vec3, e2: Vec3, c: &ShapeConstants, uv: Vec2) -> SurfacePoint {
     let a = uv.x * e1;
     let b = uv.y * e2;
     let p = p0 + a + b;
+    let error = gamma(7) * (p0.abs() + a.abs() + b.abs()).max_element() + c.edge_error;
+    SurfacePoint {
+        p,
+        n: c.n,
+        uv,
+        error,
+    }
+}
+
+/// The unit normal of the planar shape with edges `e1`, `e2` and the edge term
+/// `gamma(8) (|e1| + |e2|) / sin` of its points' error bound (see [`planar_point`]).
+fn planar_constants(e1: Vec3, e2: Vec3) -> (Vec3, f32) {
     let cross = e1.cross(e2);
     let (l1, l2, lc) = (length(e1), length(e2), length(cross));
     // Capped where the shape becomes degenerate (never hit), so that the bound stays finite.
@@ -241,8 +310,7 @@ fn planar_point(p0: Vec3, e1: Vec3, e2: Vec3, uv: Vec2) -> SurfacePoint {
     } else {
         1.0
     };
-    let error =
-        gamma(7) * (p0.abs() + a.abs() + b.abs()).max_element() + gamma(8) * (l1 + l2) * inv_sin;
+    let edge_error = gamma(8) * (l1 + l2) * inv_sin;
     let n = direction(cross)
         .or_else(|| {
             direction(e1)
@@ -250,7 +318,7 @@ fn planar_point(p0: Vec3, e1: Vec3, e2: Vec3, uv: Vec2) -> SurfacePoint {
                 .map(|e| e.any_orthonormal_vector())
         })
         .unwrap_or(Vec3::Z);
-    SurfacePoint { p, n, uv, error }
+    (n, edge_error)
 }
 
 /// The Euclidean length of `v`; where `|v|^2` is not a normal float (components above ~1e19

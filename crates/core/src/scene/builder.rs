@@ -6,6 +6,7 @@ use crate::bvh::Bvh;
 use crate::camera::CameraDesc;
 use crate::color::Rgb;
 use crate::filter::Filter;
+use crate::flat::{self, FlatList};
 use crate::light::{Environment, Light, Spot};
 use crate::material::Material;
 use crate::mesh::TriangleMesh;
@@ -190,6 +191,9 @@ impl SceneBuilder {
             transmission: self.materials.iter().any(|m| m.has_transmission()),
             light_count: lights.len(),
         };
+        let shapes: Vec<Shape> = prims.iter().map(|p| p.shape).collect();
+        let constants = shapes.iter().map(Shape::constants).collect();
+        let flat = (shapes.len() <= flat::MAX_PRIMS).then(|| FlatList::new(&shapes));
         Scene {
             name: self.name,
             prims,
@@ -202,6 +206,8 @@ impl SceneBuilder {
             filter: self.filter,
             defaults: self.defaults,
             features,
+            constants,
+            flat,
             bvh,
             bounds,
         }

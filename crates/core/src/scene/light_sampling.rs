@@ -76,21 +76,22 @@ impl Scene {
                 two_sided,
             } => {
                 let shape = &self.prims[*prim as usize].shape;
+                let c = self.shape_constants(*prim as usize);
                 let (point, pdf_solid_angle) = match (how, shape) {
                     (LightSampling::SolidAngle, Shape::Sphere { center, radius }) => {
                         match shape::sample_sphere_cone(*center, *radius, p, u) {
                             Some(s) => (s.value, Some(s.pdf)),
-                            None => (shape.sample_area(u).value, None),
+                            None => (shape.sample_area_with(c, u).value, None),
                         }
                     }
-                    _ => (shape.sample_area(u).value, None),
+                    _ => (shape.sample_area_with(c, u).value, None),
                 };
                 let (wi, dist_sq) = unit_and_length_squared(point.p - p)?;
                 if !two_sided && point.n.dot(-wi) <= 0.0 {
                     return None;
                 }
                 let pdf = pdf_solid_angle.unwrap_or_else(|| {
-                    sampling::area_to_solid_angle(1.0 / shape.area(), dist_sq, point.n, wi)
+                    sampling::area_to_solid_angle(c.inv_area, dist_sq, point.n, wi)
                 });
                 if !(pdf > 0.0 && pdf.is_finite()) {
                     return None;
@@ -126,7 +127,8 @@ impl Scene {
                 let Some((wi, dist_sq)) = unit_and_length_squared(hit.p - p) else {
                     return 0.0;
                 };
-                sampling::area_to_solid_angle(1.0 / shape.area(), dist_sq, hit.ng, wi)
+                let inv_area = self.shape_constants(*prim as usize).inv_area;
+                sampling::area_to_solid_angle(inv_area, dist_sq, hit.ng, wi)
             }
         }
     }

@@ -10,11 +10,12 @@ use crate::bvh::Bvh;
 use crate::camera::CameraDesc;
 use crate::color::Rgb;
 use crate::filter::Filter;
+use crate::flat::FlatList;
 use crate::light::{Environment, Light, LightPoint};
 use crate::material::{Bsdf, Material};
 use crate::params::depth_name;
 use crate::ray::{Ray, offset_origin};
-use crate::shape::{self, Shape};
+use crate::shape::{self, Shape, ShapeConstants};
 use crate::stats;
 use glam::{Vec2, Vec3};
 
@@ -190,6 +191,12 @@ pub struct Scene {
     pub defaults: RenderDefaults,
     /// Summary of contents.
     pub features: SceneFeatures,
+    /// Per primitive, what its surface points need of its shape alone.
+    constants: Vec<ShapeConstants>,
+    /// The primitive list that replaces BVH traversal in scenes of at most
+    /// [`MAX_PRIMS`](crate::flat::MAX_PRIMS) primitives.
+    flat: Option<FlatList>,
+    /// The BVH (which also defines the primitive order, flat list or not).
     bvh: Bvh,
     bounds: Aabb,
 }
@@ -199,18 +206,23 @@ impl Scene {
     #[inline]
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
         stats::count_closest();
-        let mut r = *ray;
-        let mut best = None;
-        self.bvh.traverse(&mut r, false, |k, r| {
-            if let Some(h) = self.prims[k].shape.intersect(r) {
-                r.t_max = h.t;
-                best = Some((k, h));
-                true
-            } else {
-                false
+        let (k, h) = match &self.flat {
+            Some(list) => list.intersect(ray)?,
+            None => {
+                let mut r = *ray;
+                let mut best = None;
+                self.bvh.traverse(&mut r, false, |k, r| {
+                    if let Some(h) = self.prims[k].shape.intersect(r) {
+                        r.t_max = h.t;
+                        best = Some((k, h));
+                        true
+                    } else {
+                        false
+                    }
+                });
+                best?
             }
-        });
-        let (k, h) = best?;
+        };
         Some(self.make_hit(ray, k, &h))
     }
 
@@ -218,6 +230,9 @@ impl Scene {
     #[inline]
     pub fn occluded(&self, ray: &Ray) -> bool {
         stats::count_shadow();
+        if let Some(list) = &self.flat {
+            return list.occluded(ray);
+        }
         let mut r = *ray;
         self.bvh.traverse(&mut r, true, |k, r| {
             self.prims[k].shape.intersect(r).is_some()
@@ -232,7 +247,7 @@ impl Scene {
 
     fn make_hit(&self, ray: &Ray, k: usize, h: &shape::ShapeHit) -> Hit {
         let prim = &self.prims[k];
-        let sp = prim.shape.surface_point(ray, h);
+        let sp = prim.shape.surface_point_with(&self.constants[k], ray, h);
         let (mut ng, mut ns) = (sp.n, sp.n);
         if prim.normals != NONE {
             let [n0, n1, n2] = self.vertex_normals[prim.normals as usize];
@@ -315,6 +330,19 @@ impl Scene {
     /// Number of BVH nodes (for statistics).
     pub fn bvh_nodes(&self) -> usize {
         self.bvh.node_count()
+    }
+
+    /// Whether rays test every primitive of a flat list instead of traversing the BVH (in
+    /// scenes of at most [`MAX_PRIMS`](crate::flat::MAX_PRIMS) primitives).
+    pub fn uses_flat_list(&self) -> bool {
+        self.flat.is_some()
+    }
+
+    /// The constants of primitive `k`'s shape ([`Shape::constants`]), computed when the
+    /// scene was built.
+    #[inline]
+    pub fn shape_constants(&self, k: usize) -> &ShapeConstants {
+        &self.constants[k]
     }
 }
 

@@ -1,0 +1,329 @@
+//! A flat primitive list for tiny scenes: every ray tests every primitive, the planar ones
+//! [`LANES`] at a time.
+//!
+//! A tree pays for itself when it lets a ray skip most primitives. The Cornell box's 18
+//! parallelograms are mostly walls spanning the whole box, so a BVH over them culls little and
+//! a ray visits most of its nodes, each a box test; a scan without boxes does less. The planar
+//! primitives are stored as structures of arrays, [`LANES`] shapes per [`Chunk`], and the
+//! Moeller-Trumbore test runs on all lanes of a chunk without branches, which the compiler
+//! turns into SIMD instructions (SSE on any x86-64, no `unsafe`). Each lane computes exactly
+//! what [`Shape::intersect`] computes for its shape, operation for operation (no fused
+//! multiply-adds), so the `t`, `u` and `v` it finds are bit-identical to the scalar test's.
+//! Spheres are tested one at a time. Where the CPU has AVX (detected at run time) the same
+//! code is compiled a second time for it, eight lanes per instruction instead of four.
+
+use crate::ray::Ray;
+use crate::shape::{Shape, ShapeHit, T_NUM_MIN, is_degenerate};
+use glam::{Vec2, Vec3};
+
+/// Primitives per chunk: eight lanes are two SSE or one AVX register.
+pub const LANES: usize = 8;
+
+/// Scenes with at most this many primitives are scanned instead of traversing a BVH.
+///
+/// On the Cornell box (18 primitives, 3 chunks) the AVX scan, with the shape constants the
+/// scene precomputes, took a render's instructions per ray from 1723 to 1345 (callgrind,
+/// `russian-roulette` at 64 x 64, 16 spp); the SSE scan alone was no faster than the BVH. The
+/// bound of 4 chunks is a judgement, not a measured crossover.
+pub const MAX_PRIMS: usize = 32;
+
+/// `LANES` planar primitives as structures of arrays.
+#[derive(Clone, Debug)]
+struct Chunk {
+    /// Corner `p0`, per axis.
+    p0: [[f32; LANES]; 3],
+    /// Edge `e1`, per axis.
+    e1: [[f32; LANES]; 3],
+    /// Edge `e2`, per axis.
+    e2: [[f32; LANES]; 3],
+    /// The largest `u + v` of a hit: 1 for a triangle, infinity for a parallelogram (whose
+    /// `u, v` in `[0, 1]` is all it asks).
+    uv_sum_max: [f32; LANES],
+    /// The `t` a hit must exceed: 0, or infinity for a lane that cannot be hit (padding, and
+    /// degenerate shapes, which [`Shape::intersect`] never reports). Floats rather than flags
+    /// so that the test stays in vector registers.
+    t_min: [f32; LANES],
+    /// Primitive index of each lane.
+    prim: [u32; LANES],
+}
+
+/// The primitives of a tiny scene, for a linear scan.
+#[derive(Clone, Debug)]
+pub struct FlatList {
+    chunks: Vec<Chunk>,
+    /// The spheres, with their primitive indices.
+    spheres: Vec<(u32, Shape)>,
+    /// Whether the CPU has AVX, so the scan can run eight lanes per instruction.
+    avx: bool,
+}
+
+/// The result of one chunk's test: per lane, `t` (infinity for a miss) and the surface
+/// coordinates.
+struct LaneHits {
+    t: [f32; LANES],
+    u: [f32; LANES],
+    v: [f32; LANES],
+}
+
+impl FlatList {
+    /// The list of `shapes`, primitive `k` being `shapes[k]`.
+    pub fn new(shapes: &[Shape]) -> Self {
+        let mut planar = Vec::new();
+        let mut spheres = Vec::new();
+        for (k, s) in shapes.iter().enumerate() {
+            match *s {
+                Shape::Triangle { p0, e1, e2 } => planar.push((k as u32, p0, e1, e2, true)),
+                Shape::Parallelogram { p0, e1, e2 } => planar.push((k as u32, p0, e1, e2, false)),
+                Shape::Sphere { .. } => spheres.push((k as u32, *s)),
+            }
+        }
+        let chunks = planar
+            .chunks(LANES)
+            .map(|group| {
+                let mut c = Chunk {
+                    p0: [[0.0; LANES]; 3],
+                    e1: [[0.0; LANES]; 3],
+                    e2: [[0.0; LANES]; 3],
+                    uv_sum_max: [f32::INFINITY; LANES],
+                    t_min: [f32::INFINITY; LANES],
+                    prim: [0; LANES],
+                };
+                for (i, &(k, p0, e1, e2, triangle)) in group.iter().enumerate() {
+                    for axis in 0..3 {
+                        c.p0[axis][i] = p0[axis];
+                        c.e1[axis][i] = e1[axis];
+                        c.e2[axis][i] = e2[axis];
+                    }
+                    c.uv_sum_max[i] = if triangle { 1.0 } else { f32::INFINITY };
+                    c.t_min[i] = if is_degenerate(e1, e2) {
+                        f32::INFINITY
+                    } else {
+                        0.0
+                    };
+                    c.prim[i] = k;
+                }
+                c
+            })
+            .collect();
+        FlatList {
+            chunks,
+            spheres,
+            avx: has_avx(),
+        }
+    }
+
+    /// The closest hit of `ray`: the primitive index and the hit. Of equally distant hits,
+    /// the first planar one in primitive order wins, then the first sphere.
+    #[inline]
+    pub fn intersect(&self, ray: &Ray) -> Option<(usize, ShapeHit)> {
+        #[cfg(target_arch = "x86_64")]
+        if self.avx {
+            // SAFETY: `avx` is set only where the CPU reports AVX (`FlatList::new`).
+            return unsafe { self.intersect_avx(ray) };
+        }
+        self.intersect_lanes(ray)
+    }
+
+    /// Whether anything is hit by `ray` before `ray.t_max`.
+    #[inline]
+    pub fn occluded(&self, ray: &Ray) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        if self.avx {
+            // SAFETY: `avx` is set only where the CPU reports AVX (`FlatList::new`).
+            return unsafe { self.occluded_avx(ray) };
+        }
+        self.occluded_lanes(ray)
+    }
+
+    /// [`FlatList::intersect`] compiled for AVX: eight lanes per instruction instead of four.
+    /// (No FMA: the products and sums round as in the scalar test.)
+    ///
+    /// # Safety
+    /// The CPU must support AVX.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn intersect_avx(&self, ray: &Ray) -> Option<(usize, ShapeHit)> {
+        self.intersect_lanes(ray)
+    }
+
+    /// [`FlatList::occluded`] compiled for AVX.
+    ///
+    /// # Safety
+    /// The CPU must support AVX.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn occluded_avx(&self, ray: &Ray) -> bool {
+        self.occluded_lanes(ray)
+    }
+
+    #[inline(always)]
+    fn intersect_lanes(&self, ray: &Ray) -> Option<(usize, ShapeHit)> {
+        let mut t_max = ray.t_max;
+        let mut best: Option<(usize, ShapeHit)> = None;
+        for c in &self.chunks {
+            let h = c.test(ray, t_max);
+            let nearest =
+                h.t.iter()
+                    .fold(f32::INFINITY, |a, &t| if t < a { t } else { a });
+            if nearest < t_max {
+                // The first lane at the minimum, as a lane-by-lane `t < t_max` scan finds it.
+                let i = h.t.iter().position(|&t| t == nearest).unwrap_or(0);
+                t_max = nearest;
+                best = Some((
+                    c.prim[i] as usize,
+                    ShapeHit {
+                        t: nearest,
+                        uv: Vec2::new(h.u[i], h.v[i]),
+                    },
+                ));
+            }
+        }
+        for &(k, sphere) in &self.spheres {
+            let r = Ray { t_max, ..*ray };
+            if let Some(h) = sphere.intersect(&r) {
+                t_max = h.t;
+                best = Some((k as usize, h));
+            }
+        }
+        best
+    }
+
+    #[inline(always)]
+    fn occluded_lanes(&self, ray: &Ray) -> bool {
+        self.chunks
+            .iter()
+            .any(|c| c.test(ray, ray.t_max).t.iter().any(|&t| t < f32::INFINITY))
+            || self
+                .spheres
+                .iter()
+                .any(|(_, sphere)| sphere.intersect(ray).is_some())
+    }
+}
+
+/// Whether the CPU supports AVX (detected at run time; false off x86-64).
+fn has_avx() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+impl Chunk {
+    /// Moeller-Trumbore on every lane (`shape::intersect_planar` lane by lane): `t` of the hit
+    /// with `0 < t < t_max`, or infinity.
+    #[inline(always)]
+    #[expect(
+        clippy::manual_range_contains,
+        reason = "plain comparisons joined by `&` keep the lanes branch-free"
+    )]
+    fn test(&self, ray: &Ray, t_max: f32) -> LaneHits {
+        let (o, d) = (ray.o, ray.d);
+        let mut out = LaneHits {
+            t: [f32::INFINITY; LANES],
+            u: [0.0; LANES],
+            v: [0.0; LANES],
+        };
+        for i in 0..LANES {
+            let p0 = Vec3::new(self.p0[0][i], self.p0[1][i], self.p0[2][i]);
+            let e1 = Vec3::new(self.e1[0][i], self.e1[1][i], self.e1[2][i]);
+            let e2 = Vec3::new(self.e2[0][i], self.e2[1][i], self.e2[2][i]);
+            let pvec = d.cross(e2);
+            let det = e1.dot(pvec);
+            let abs_det = det.abs();
+            let inv_det = 1.0 / det;
+            let tvec = o - p0;
+            let u = tvec.dot(pvec) * inv_det;
+            let qvec = tvec.cross(e1);
+            let v = d.dot(qvec) * inv_det;
+            let t_num = e2.dot(qvec);
+            let t = t_num * inv_det;
+            // The conditions of `intersect_planar`, combined without branches; `&` (not
+            // `&&`) keeps them branch-free.
+            let hit = (abs_det >= f32::MIN_POSITIVE)
+                & (abs_det < f32::INFINITY)
+                & (u >= 0.0)
+                & (u <= 1.0)
+                & (v >= 0.0)
+                & (v <= 1.0)
+                & (u + v <= self.uv_sum_max[i])
+                & (t_num.abs() >= T_NUM_MIN)
+                & (t > self.t_min[i])
+                & (t < t_max);
+            out.t[i] = if hit { t } else { f32::INFINITY };
+            out.u[i] = u;
+            out.v[i] = v;
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sampler::Sampler;
+
+    /// The closest hit by testing every shape in order (ties to the first).
+    fn brute_force(shapes: &[Shape], ray: &Ray) -> Option<(usize, ShapeHit)> {
+        let mut r = *ray;
+        let mut best = None;
+        for (k, s) in shapes.iter().enumerate() {
+            if let Some(h) = s.intersect(&r) {
+                r.t_max = h.t;
+                best = Some((k, h));
+            }
+        }
+        best
+    }
+
+    /// Both compiled versions of the scan (the portable one and, where the CPU has it, the
+    /// AVX one) find bit for bit the hits and occlusions of `Shape::intersect` on 20 000 rays
+    /// through a random mix of 21 triangles, parallelograms and spheres (3 chunks, one
+    /// partly padded) plus a degenerate parallelogram.
+    #[test]
+    fn the_scan_is_the_scalar_test_lane_by_lane() {
+        let mut s = Sampler::new(11, 0, 0);
+        let mut v = |scale: f32| (Vec3::new(s.next_1d(), s.next_1d(), s.next_1d()) - 0.5) * scale;
+        let mut shapes: Vec<Shape> = (0..21)
+            .map(|k| match k % 3 {
+                0 => Shape::Triangle {
+                    p0: v(4.0),
+                    e1: v(3.0),
+                    e2: v(3.0),
+                },
+                1 => Shape::Parallelogram {
+                    p0: v(4.0),
+                    e1: v(3.0),
+                    e2: v(3.0),
+                },
+                _ => Shape::Sphere {
+                    center: v(4.0),
+                    radius: 0.3,
+                },
+            })
+            .collect();
+        shapes.push(Shape::Parallelogram {
+            p0: Vec3::ZERO,
+            e1: Vec3::X,
+            e2: Vec3::X * 2.0,
+        });
+        let list = FlatList::new(&shapes);
+        for _ in 0..20_000 {
+            let o = v(8.0);
+            let d = v(2.0);
+            let t_max = if v(1.0).x > 0.0 { f32::INFINITY } else { 6.0 };
+            let ray = Ray { o, d, t_max };
+            let expected = brute_force(&shapes, &ray);
+            let bits = |h: Option<(usize, ShapeHit)>| {
+                h.map(|(k, h)| (k, h.t.to_bits(), h.uv.x.to_bits(), h.uv.y.to_bits()))
+            };
+            assert_eq!(bits(list.intersect_lanes(&ray)), bits(expected), "{ray:?}");
+            assert_eq!(list.occluded_lanes(&ray), expected.is_some(), "{ray:?}");
+            assert_eq!(bits(list.intersect(&ray)), bits(expected), "{ray:?}");
+            assert_eq!(list.occluded(&ray), expected.is_some(), "{ray:?}");
+        }
+    }
+}
