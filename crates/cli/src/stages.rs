@@ -92,6 +92,15 @@ pub const STAGES: &[Entry] = &[
             shot("cornell-spheres", "--rr throughput", 16),
         ],
     },
+    Entry {
+        stage: path_guiding::STAGE,
+        figures: None,
+        tour: &[
+            shot("cornell", "", 64),
+            shot("two-rooms", "", 64),
+            shot("cornell-ceiling", "", 64),
+        ],
+    },
 ];
 
 /// The most advanced stage.

@@ -39,6 +39,18 @@ pub const BUILTINS: &[Builtin] = &[
         build: |_| cornell_spheres(),
     },
     Builtin {
+        name: "cornell-ceiling",
+        summary: "cornell with its light turned to face the ceiling: light sampling lights only the ceiling, the room is lit by the bright patch around the lamp",
+        params: &[],
+        build: |_| cornell_ceiling(),
+    },
+    Builtin {
+        name: "two-rooms",
+        summary: "the camera's room lit only through a slit from a second room whose light faces away from it: light sampling finds nothing in view",
+        params: &[],
+        build: |_| two_rooms(),
+    },
+    Builtin {
         name: "furnace",
         summary: "a sphere under a constant environment of radiance 1: diffuse (albedo 0.8: 0.8 on it), a mirror (0.9) or glass (1: it absorbs nothing)",
         params: &[Param {
@@ -201,15 +213,20 @@ fn add_box(b: &mut SceneBuilder, t: Affine3A, material: MaterialId) {
 /// one-sided diffuse, a one-sided area light just below the ceiling, and two boxes.
 pub fn cornell() -> Scene {
     let (mut b, white) = cornell_shell("cornell");
+    cornell_boxes(&mut b, white);
+    b.build()
+}
+
+/// The tall and the short box of Mitsuba 3's `cornell_box()`, of the white material.
+fn cornell_boxes(b: &mut SceneBuilder, white: MaterialId) {
     let tall = Affine3A::from_translation(Vec3::new(-0.33, -0.4, -0.28))
         * Affine3A::from_rotation_y(18.25f32.to_radians())
         * Affine3A::from_scale(Vec3::new(0.3, 0.61, 0.3));
     let short = Affine3A::from_translation(Vec3::new(0.335, -0.7, 0.38))
         * Affine3A::from_rotation_y(-17f32.to_radians())
         * Affine3A::from_scale(Vec3::splat(0.3));
-    add_box(&mut b, tall, white);
-    add_box(&mut b, short, white);
-    b.build()
+    add_box(b, tall, white);
+    add_box(b, short, white);
 }
 
 /// The cornell box with a mirror sphere at the back left and a glass sphere at the front
@@ -241,9 +258,67 @@ pub fn cornell_spheres() -> Scene {
     b.build()
 }
 
+/// `cornell` with its light turned over to face the ceiling, 1 cm below it: light samples
+/// reach only the ceiling above the lamp (from below, the lamp's back is black), and the
+/// room is lit by the bright patch of ceiling around the lamp, which only a path that
+/// bounces there finds. A hard scene for light sampling (path guiding's lecture).
+pub fn cornell_ceiling() -> Scene {
+    let lamp = rect([-0.23, 0.99, -0.18], [0.0, 0.0, 0.38], [0.46, 0.0, 0.0]);
+    let (mut b, white) = cornell_shell_with("cornell-ceiling", lamp);
+    cornell_boxes(&mut b, white);
+    b.build()
+}
+
+/// Two rooms side by side along `z`, diffuse of albedo 0.7 throughout: the camera's room
+/// `[0, 4] x [0, 3] x [0, 4]` and a second one `z` in `[4, 7]` behind a wall at `z = 4`
+/// with a slit (`x` in `[1.9, 2.1]`, `y` in `[0, 2.4]`). The only light, a one-sided
+/// 1 x 1 emitter of radiance 50 in the second room, faces away from the slit (`+z`): every
+/// light sample from the camera's room sees its black back, so all light there arrives
+/// through the slit after bouncing off the second room's walls (the layout of
+/// `path-guiding-and-rr.md`).
+pub fn two_rooms() -> Scene {
+    let mut b = SceneBuilder::new(
+        "two-rooms",
+        look_at([2.0, 1.5, 0.3], [2.0, 1.2, 4.0], 60.0),
+    );
+    let wall = b.material(Material::Diffuse {
+        albedo: Texture::Constant(Rgb::splat(0.7)),
+        two_sided: true,
+    });
+    let black = b.material(Material::diffuse(Rgb::BLACK));
+    let (w, h, d) = (4.0, 3.0, 7.0);
+    b.shape(rect([0.0, 0.0, 0.0], [0.0, 0.0, d], [w, 0.0, 0.0]), wall, None); // floor
+    b.shape(rect([0.0, h, 0.0], [w, 0.0, 0.0], [0.0, 0.0, d]), wall, None); // ceiling
+    b.shape(rect([0.0, 0.0, 0.0], [0.0, h, 0.0], [0.0, 0.0, d]), wall, None); // left
+    b.shape(rect([w, 0.0, 0.0], [0.0, 0.0, d], [0.0, h, 0.0]), wall, None); // right
+    b.shape(rect([0.0, 0.0, 0.0], [w, 0.0, 0.0], [0.0, h, 0.0]), wall, None); // behind the camera
+    b.shape(rect([0.0, 0.0, d], [0.0, h, 0.0], [w, 0.0, 0.0]), wall, None); // far wall
+    // The wall between the rooms, around the slit.
+    let (x0, x1, top) = (1.9, 2.1, 2.4);
+    b.shape(rect([0.0, 0.0, 4.0], [x0, 0.0, 0.0], [0.0, h, 0.0]), wall, None);
+    b.shape(rect([x1, 0.0, 4.0], [w - x1, 0.0, 0.0], [0.0, h, 0.0]), wall, None);
+    b.shape(rect([x0, top, 4.0], [x1 - x0, 0.0, 0.0], [0.0, h - top, 0.0]), wall, None);
+    b.shape(
+        rect([2.5, 1.0, 4.3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
+        black,
+        Some(Emission {
+            le: Rgb::splat(50.0),
+            two_sided: false,
+        }),
+    );
+    b.build()
+}
+
 /// The five walls and the light of Mitsuba 3's `cornell_box()`, with its camera and
 /// defaults; returns the builder and the white wall material.
 fn cornell_shell(name: &str) -> (SceneBuilder, MaterialId) {
+    let lamp = rect([-0.23, 0.99, -0.18], [0.46, 0.0, 0.0], [0.0, 0.0, 0.38]);
+    cornell_shell_with(name, lamp)
+}
+
+/// The five walls of Mitsuba 3's `cornell_box()` with its camera and light, the light's
+/// shape being `lamp` (a one-sided emitter facing along its normal, of the white material).
+fn cornell_shell_with(name: &str, lamp: Shape) -> (SceneBuilder, MaterialId) {
     let mut b = SceneBuilder::new(name, look_at([0.0, 0.0, 3.9], [0.0, 0.0, 0.0], 39.3077));
     let white = b.material(Material::diffuse(Rgb::new(0.885809, 0.698859, 0.666422)));
     let red = b.material(Material::diffuse(Rgb::new(0.570068, 0.0430135, 0.0443706)));
@@ -278,11 +353,7 @@ fn cornell_shell(name: &str) -> (SceneBuilder, MaterialId) {
         le: Rgb::new(18.387, 13.9873, 6.75357),
         two_sided: false,
     };
-    b.shape(
-        rect([-0.23, 0.99, -0.18], [0.46, 0.0, 0.0], [0.0, 0.0, 0.38]),
-        white,
-        Some(light),
-    );
+    b.shape(lamp, white, Some(light));
     (b, white)
 }
 

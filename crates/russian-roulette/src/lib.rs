@@ -22,4 +22,4 @@ mod stage;
 pub use iterative_pt;
 pub use iterative_pt::pt_core;
 pub use roulette::{Roulette, Rule, throughput_q};
-pub use stage::STAGE;
+pub use stage::{MAX_DEPTH, RR, RR_MIN_DEPTH, STAGE, roulette};

@@ -1,0 +1,426 @@
+//! The directional quadtree (the "D-tree" of practical path guiding): a piecewise-constant
+//! density over all world-space directions, learned from the radiance recorded at the points
+//! of one spatial leaf.
+//!
+//! Directions are mapped to the unit square by the equal-area map
+//! `(u, v) = ((cos(theta) + 1) / 2, phi / (2 pi))` (`theta` from world `+z`, `phi` around it
+//! from `+x`): equal areas of the square are equal solid angles, so a density on the square
+//! becomes one on the sphere by a constant factor, `p(w) = p_square(u, v) / (4 pi)`.
+//!
+//! The square is a quadtree: every node splits its square into four quadrants (child `i` is
+//! the quadrant with `u >= 1/2` if `i & 1`, `v >= 1/2` if `i & 2`) and holds each quadrant's
+//! sum of recorded values. A quadrant is a leaf (constant density) or has a child node. The
+//! density is proportional to the recorded sums: a leaf cell of depth `d` (side `2^-d`)
+//! holding the sum `s` of a tree whose total is `S` has density `4^d s / S` on the square.
+
+use russian_roulette::iterative_pt::pt_core::Sampler;
+use russian_roulette::iterative_pt::pt_core::glam::{Vec2, Vec3};
+use std::f32::consts::{FRAC_1_PI, PI};
+
+/// One node: four quadrants, each with its recorded sum and its child node (0: a leaf).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct QuadNode {
+    /// Sum of the values recorded in each quadrant (for an inner quadrant, the sum of its
+    /// child's four).
+    pub sums: [f32; 4],
+    /// Index of each quadrant's child node in the tree, 0 for a leaf quadrant (the root,
+    /// node 0, is nobody's child).
+    pub children: [u32; 4],
+}
+
+impl QuadNode {
+    /// The total of the four quadrants.
+    #[inline]
+    pub fn total(&self) -> f32 {
+        self.sums[0] + self.sums[1] + self.sums[2] + self.sums[3]
+    }
+}
+
+/// The quadrant of the unit square holding `p` (which must lie in it), and `p` in that
+/// quadrant's own unit square.
+#[inline]
+pub fn quadrant(p: Vec2) -> (usize, Vec2) {
+    let (right, top) = (p.x >= 0.5, p.y >= 0.5);
+    let i = usize::from(right) | usize::from(top) << 1;
+    let corner = Vec2::new(f32::from(u8::from(right)), f32::from(u8::from(top)));
+    (i, (2.0 * p - corner).clamp(Vec2::ZERO, Vec2::ONE))
+}
+
+/// The lower-left corner of quadrant `i` of the unit square, in units of the quadrant's side.
+#[inline]
+fn corner(i: usize) -> Vec2 {
+    Vec2::new((i & 1) as f32, (i >> 1) as f32)
+}
+
+/// The point of the unit square that the equal-area map gives direction `w` (unit length).
+#[inline]
+pub fn dir_to_square(w: Vec3) -> Vec2 {
+    let cos_theta = w.z.clamp(-1.0, 1.0);
+    let mut phi = w.y.atan2(w.x);
+    if phi < 0.0 {
+        phi += 2.0 * PI;
+    }
+    Vec2::new(
+        0.5 * (cos_theta + 1.0),
+        (phi * (0.5 * FRAC_1_PI)).clamp(0.0, 1.0),
+    )
+}
+
+/// The direction of a point of the unit square under the equal-area map (the inverse of
+/// [`dir_to_square`]).
+#[inline]
+pub fn square_to_dir(p: Vec2) -> Vec3 {
+    let cos_theta = 2.0 * p.x - 1.0;
+    let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
+    let (sin_phi, cos_phi) = (2.0 * PI * p.y).sin_cos();
+    Vec3::new(sin_theta * cos_phi, sin_theta * sin_phi, cos_theta)
+}
+
+/// The Jacobian of the equal-area map: the sphere's `4 pi` steradians over the unit square.
+pub const SQUARE_TO_SPHERE: f32 = 4.0 * PI;
+
+/// A directional quadtree: nodes in a flat array, the root first; children come after their
+/// parent.
+#[derive(Clone, Debug, PartialEq)]
+pub struct QuadTree {
+    nodes: Vec<QuadNode>,
+}
+
+impl Default for QuadTree {
+    /// One node of four empty leaf quadrants: nothing recorded, nothing to sample.
+    fn default() -> Self {
+        QuadTree {
+            nodes: vec![QuadNode::default()],
+        }
+    }
+}
+
+impl QuadTree {
+    /// A tree of the given nodes (root first, every child index pointing after its parent).
+    ///
+    /// # Panics
+    /// If `nodes` is empty or a child index does not point after its parent into `nodes`.
+    pub fn from_nodes(nodes: Vec<QuadNode>) -> Self {
+        assert!(!nodes.is_empty(), "a quadtree has a root");
+        for (k, n) in nodes.iter().enumerate() {
+            for &c in &n.children {
+                assert!(
+                    c == 0 || (c as usize > k && (c as usize) < nodes.len()),
+                    "child {c} of node {k}"
+                );
+            }
+        }
+        QuadTree { nodes }
+    }
+
+    /// The nodes, root first.
+    pub fn nodes(&self) -> &[QuadNode] {
+        &self.nodes
+    }
+
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// Always false: a quadtree has at least its root.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// The sum of everything recorded.
+    pub fn total(&self) -> f32 {
+        self.nodes[0].total()
+    }
+
+    /// Whether the tree has a density to sample (something positive was recorded).
+    pub fn can_sample(&self) -> bool {
+        self.total() > 0.0
+    }
+
+    /// The depth of the deepest node (the root has depth 1: its quadrants have side 1/2).
+    pub fn depth(&self) -> u32 {
+        let mut depth = vec![1u32; self.nodes.len()];
+        for (k, n) in self.nodes.iter().enumerate() {
+            for &c in n.children.iter().filter(|&&c| c != 0) {
+                depth[c as usize] = depth[k] + 1;
+            }
+        }
+        depth.into_iter().max().unwrap_or(1)
+    }
+
+    // ANCHOR: quadtree_sample
+    /// Draws a point of the unit square with the tree's density, returning it with its
+    /// density on the square, or `None` if nothing was recorded.
+    ///
+    /// From the root down, a quadrant is chosen with probability its sum over the node's
+    /// total (a fresh random number at every level, so that deep trees keep full precision);
+    /// in the leaf quadrant reached, the point is uniform. The density is the product over
+    /// the levels of `4 sums[i] / total`: each level picks a quarter of the area with
+    /// probability `sums[i] / total`.
+    pub fn sample(&self, sampler: &mut Sampler) -> Option<(Vec2, f32)> {
+        // EXERCISE: quadtree_sample
+        let mut node = &self.nodes[0];
+        let (mut origin, mut size, mut pdf) = (Vec2::ZERO, 1.0f32, 1.0f32);
+        loop {
+            let total = node.total();
+            if !(total > 0.0) {
+                return None;
+            }
+            // The first quadrant whose running sum exceeds u total; rounding can push u past
+            // the last one, which then means the last quadrant of positive sum.
+            let u = sampler.next_1d() * total;
+            let mut running = 0.0;
+            let mut i = 4;
+            for (k, &s) in node.sums.iter().enumerate() {
+                if s > 0.0 {
+                    i = k;
+                    running += s;
+                    if u < running {
+                        break;
+                    }
+                }
+            }
+            pdf *= 4.0 * node.sums[i] / total;
+            size *= 0.5;
+            origin += size * corner(i);
+            match node.children[i] {
+                0 => return Some((origin + size * sampler.next_2d(), pdf)),
+                c => node = &self.nodes[c as usize],
+            }
+        }
+        // EXERCISE_END
+    }
+    // ANCHOR_END: quadtree_sample
+
+    // ANCHOR: quadtree_pdf
+    /// The density on the unit square with which [`QuadTree::sample`] draws `p`: the product
+    /// of `4 sums[i] / total` over the quadrants from the root down to the leaf holding `p`;
+    /// 0 where nothing was recorded.
+    pub fn pdf(&self, p: Vec2) -> f32 {
+        // EXERCISE: quadtree_pdf
+        let mut node = &self.nodes[0];
+        let (mut p, mut pdf) = (p, 1.0f32);
+        loop {
+            let total = node.total();
+            let (i, inner) = quadrant(p);
+            if !(total > 0.0 && node.sums[i] > 0.0) {
+                return 0.0;
+            }
+            pdf *= 4.0 * node.sums[i] / total;
+            match node.children[i] {
+                0 => return pdf,
+                c => (node, p) = (&self.nodes[c as usize], inner),
+            }
+        }
+        // EXERCISE_END
+    }
+    // ANCHOR_END: quadtree_pdf
+
+    /// The leaf cell holding `p`: its node's index and the quadrant in it.
+    pub fn cell(&self, p: Vec2) -> (u32, usize) {
+        let (mut k, mut p) = (0u32, p);
+        loop {
+            let (i, inner) = quadrant(p);
+            match self.nodes[k as usize].children[i] {
+                0 => return (k, i),
+                c => (k, p) = (c, inner),
+            }
+        }
+    }
+
+    /// The density on the unit square of direction `w`'s point, as a density in solid angle.
+    #[inline]
+    pub fn pdf_dir(&self, w: Vec3) -> f32 {
+        self.pdf(dir_to_square(w)) / SQUARE_TO_SPHERE
+    }
+
+    /// The topology for the next iteration, made from this tree's sums with the flux
+    /// threshold `rho`: a quadrant holding more than `rho` of the total is subdivided (if its
+    /// node's depth is below `max_depth`), and a new child inherits a quarter of its parent's
+    /// share, so a bright leaf is refined several levels at once; quadrants at or below
+    /// `rho` stay (or become) leaves, which merges the finer cells there. The sums of the new
+    /// tree are zero. An empty tree gives one node.
+    pub fn refined(&self, rho: f32, max_depth: u32) -> QuadTree {
+        let total = self.total();
+        let mut nodes = vec![QuadNode::default()];
+        if !(total > 0.0) {
+            return QuadTree { nodes };
+        }
+        // (new node, shares of its four quadrants, the old node they came from, its depth)
+        let root = &self.nodes[0];
+        let mut stack = vec![(0usize, root.sums.map(|s| s / total), Some(0u32), 1u32)];
+        while let Some((new, shares, old, depth)) = stack.pop() {
+            for (i, &share) in shares.iter().enumerate() {
+                if depth >= max_depth || share <= rho {
+                    continue;
+                }
+                let child = nodes.len();
+                nodes.push(QuadNode::default());
+                nodes[new].children[i] = child as u32;
+                let old_child = old.map(|o| self.nodes[o as usize].children[i]);
+                let (child_shares, from) = match old_child {
+                    Some(c) if c != 0 => (self.nodes[c as usize].sums.map(|s| s / total), Some(c)),
+                    _ => ([0.25 * share; 4], None),
+                };
+                stack.push((child, child_shares, from, depth + 1));
+            }
+        }
+        QuadTree { nodes }
+    }
+
+    /// This tree's topology with the given sums of its leaf cells (`cells[4 k + i]` for
+    /// quadrant `i` of node `k`; inner quadrants' entries are ignored), summed up into the
+    /// inner quadrants in f64.
+    ///
+    /// # Panics
+    /// If `cells` does not hold four values per node.
+    pub fn with_sums(&self, cells: &[f64]) -> QuadTree {
+        assert_eq!(cells.len(), 4 * self.nodes.len(), "four sums per node");
+        let mut totals = vec![0f64; self.nodes.len()];
+        let mut sums = vec![[0f64; 4]; self.nodes.len()];
+        // Children come after their parents: from the last node up, every child is done.
+        for k in (0..self.nodes.len()).rev() {
+            for i in 0..4 {
+                sums[k][i] = match self.nodes[k].children[i] {
+                    0 => cells[4 * k + i].max(0.0),
+                    c => totals[c as usize],
+                };
+            }
+            totals[k] = sums[k].iter().sum();
+        }
+        let nodes = self
+            .nodes
+            .iter()
+            .zip(&sums)
+            .map(|(n, s)| QuadNode {
+                sums: s.map(|x| x as f32),
+                children: n.children,
+            })
+            .collect();
+        QuadTree { nodes }
+    }
+
+    /// The leaf cells as `(lower-left corner, side, density on the square)`, for pictures.
+    pub fn leaf_cells(&self) -> Vec<(Vec2, f32, f32)> {
+        let total = self.total();
+        let mut cells = Vec::new();
+        let mut stack = vec![(0u32, Vec2::ZERO, 1.0f32)];
+        while let Some((k, origin, size)) = stack.pop() {
+            let node = &self.nodes[k as usize];
+            let half = 0.5 * size;
+            for i in 0..4 {
+                let o = origin + half * corner(i);
+                match node.children[i] {
+                    0 => {
+                        let density = if total > 0.0 {
+                            node.sums[i] / total / (half * half)
+                        } else {
+                            0.0
+                        };
+                        cells.push((o, half, density));
+                    }
+                    c => stack.push((c, o, half)),
+                }
+            }
+        }
+        cells
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A tree with a bright quadrant refined twice and an empty one: a hand-made density.
+    pub(crate) fn skewed() -> QuadTree {
+        let mut root = QuadNode {
+            sums: [6.0, 1.0, 0.0, 3.0],
+            children: [1, 0, 0, 0],
+        };
+        let mid = QuadNode {
+            sums: [0.5, 0.5, 4.0, 1.0],
+            children: [0, 0, 2, 0],
+        };
+        let deep = QuadNode {
+            sums: [1.0, 2.0, 0.5, 0.5],
+            children: [0; 4],
+        };
+        root.sums[0] = mid.total();
+        QuadTree::from_nodes(vec![root, mid, deep])
+    }
+
+    #[test]
+    fn the_equal_area_map_round_trips() {
+        for k in 0..1000 {
+            let u = Vec2::new((k % 37) as f32 / 37.0 + 0.01, (k % 29) as f32 / 29.0 + 0.01);
+            let w = square_to_dir(u);
+            assert!((w.length() - 1.0).abs() < 1e-5);
+            let back = dir_to_square(w);
+            assert!((back - u).abs().max_element() < 1e-5, "{u} -> {w} -> {back}");
+        }
+    }
+
+    /// The density integrates to one over the square: exact for a piecewise-constant tree,
+    /// summed cell by cell; and the cells' densities are the pdf at their centres.
+    #[test]
+    fn the_density_integrates_to_one() {
+        let t = skewed();
+        let cells = t.leaf_cells();
+        let integral: f64 = cells
+            .iter()
+            .map(|(_, side, d)| f64::from(*d) * f64::from(side * side))
+            .sum();
+        assert!((integral - 1.0).abs() < 1e-6, "{integral}");
+        for (o, side, d) in cells {
+            let centre = o + Vec2::splat(0.5 * side);
+            assert!((t.pdf(centre) - d).abs() <= 1e-5 * d.max(1.0), "{centre}");
+        }
+        assert_eq!(t.depth(), 3);
+    }
+
+    /// Refinement subdivides quadrants above rho (a leaf several levels at once), merges those
+    /// below, and stops at the maximum depth.
+    #[test]
+    fn refinement_follows_the_flux() {
+        let t = skewed();
+        let total = t.total();
+        // rho = 0.3: of the root's quadrants only the first (6 / 10) splits; its old child's
+        // quadrants hold 0.05, 0.05, 0.4 and 0.1 of the total, so the third splits again,
+        // and the old deep node's quadrants (0.1, 0.2, 0.05, 0.05) stay leaves.
+        let r = t.refined(0.3, 20);
+        assert_eq!(r.len(), 3);
+        assert!(r.nodes().iter().all(|n| n.total() == 0.0));
+        assert_eq!(r.nodes()[0].children, [1, 0, 0, 0]);
+        // A uniform tree refines a quadrant of share 1/4 > rho = 0.01 into quarters until the
+        // share drops below rho: 1/4, 1/16, 1/64 (still above), 1/256 -> depth 4.
+        let uniform = QuadTree::from_nodes(vec![QuadNode {
+            sums: [1.0; 4],
+            children: [0; 4],
+        }]);
+        let r = uniform.refined(0.01, 20);
+        assert_eq!(r.depth(), 4);
+        assert_eq!(r.len(), 1 + 4 + 16 + 64);
+        // The depth cap holds.
+        assert_eq!(uniform.refined(0.0, 2).depth(), 2);
+        assert!(total > 0.0);
+        assert_eq!(QuadTree::default().refined(0.01, 20).len(), 1);
+    }
+
+    /// Sums put into a topology add up into the inner quadrants.
+    #[test]
+    fn sums_add_up_the_tree() {
+        let t = skewed().refined(0.0, 3);
+        let cells: Vec<f64> = (0..4 * t.len()).map(|k| (k % 3) as f64).collect();
+        let s = t.with_sums(&cells);
+        for (k, n) in s.nodes().iter().enumerate() {
+            for i in 0..4 {
+                let expected = match n.children[i] {
+                    0 => cells[4 * k + i] as f32,
+                    c => s.nodes()[c as usize].total(),
+                };
+                assert!((n.sums[i] - expected).abs() < 1e-4);
+            }
+        }
+    }
+}

@@ -1,0 +1,432 @@
+//! The SD-tree: a binary tree over space (the S-tree) whose leaves hold directional
+//! quadtrees (D-trees), after Müller, Gross and Novák 2017.
+//!
+//! The S-tree covers the scene's bounding cube; a node splits its box at the midpoint of one
+//! axis, the axes cycling x, y, z down the tree. Every leaf holds two D-trees: the *sampling*
+//! tree, learned in the previous iteration and read (never written) while paths sample from
+//! it, and the *building* tree, whose topology is fixed at the start of an iteration and whose
+//! cells collect this iteration's records. Records come back from the render threads in
+//! per-tile buffers and are merged in tile order (each tile's in sample order), summed in
+//! f64: the learned tree does not depend on the number of threads.
+//!
+//! Between iterations ([`SdTree::prepare`]): a leaf that received more than the threshold
+//! number of records is split (its children inherit its sampling tree and half its count, and
+//! may split again); every leaf's building topology is its sampling tree refined by the flux
+//! threshold `rho` ([`QuadTree::refined`]). After an iteration ([`SdTree::build`]) the
+//! building trees' sums become the sampling trees.
+//!
+//! A memory cap bounds everything the tree holds (both D-trees of every leaf, the building
+//! sums, the S-tree): a leaf is not split when its copy would not fit, and when the refined
+//! building trees would not fit, `rho` is doubled until they do.
+
+use crate::learn::FractionLearner;
+use crate::quadtree::{QuadNode, QuadTree, dir_to_square};
+use russian_roulette::iterative_pt::pt_core::aabb::Aabb;
+use russian_roulette::iterative_pt::pt_core::glam::Vec3;
+use std::mem::size_of;
+
+/// One node of the S-tree.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SpatialNode {
+    /// The axis its box is split along (0, 1, 2 for x, y, z), if it is split.
+    pub axis: u8,
+    /// The index of its first child (the second follows), 0 for a leaf.
+    pub child: u32,
+    /// For a leaf, its index in [`SdTree::leaves`].
+    pub leaf: u32,
+}
+
+/// A leaf of the S-tree: its box and its two D-trees.
+#[derive(Clone, Debug)]
+pub struct Leaf {
+    /// The lower corner of its box.
+    pub min: Vec3,
+    /// The edge lengths of its box.
+    pub extent: Vec3,
+    /// The distribution paths sample from in this iteration (learned in the previous one).
+    pub sampling: QuadTree,
+    /// The topology this iteration's records go into.
+    pub building: QuadTree,
+    /// The index of the building tree's first cell in the shared sums.
+    offset: usize,
+    /// Records it received in the last finished iteration (halved when it is split).
+    pub records: f64,
+    /// Records received so far in this iteration.
+    recording: u64,
+    /// The learned BSDF-sampling fraction.
+    pub fraction: FractionLearner,
+}
+
+impl Leaf {
+    fn new(min: Vec3, extent: Vec3) -> Self {
+        Leaf {
+            min,
+            extent,
+            sampling: QuadTree::default(),
+            building: QuadTree::default(),
+            offset: 0,
+            records: 0.0,
+            recording: 0,
+            fraction: FractionLearner::default(),
+        }
+    }
+
+    /// Bytes the leaf's two D-trees and its building sums take.
+    fn bytes(&self) -> usize {
+        size_of::<Leaf>()
+            + (self.sampling.len() + self.building.len()) * size_of::<QuadNode>()
+            + 4 * self.building.len() * size_of::<f64>()
+    }
+}
+
+/// A record of the radiance arriving at a point from a direction, as the render threads
+/// produce it: the building cell it goes into and its value (incident radiance over the
+/// density the direction was sampled with).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Record {
+    /// The leaf.
+    pub leaf: u32,
+    /// The cell of the leaf's building tree, as an index into the shared sums.
+    pub slot: u32,
+    /// `Li / pdf`, averaged over the colour channels.
+    pub value: f32,
+}
+
+/// How the tree grows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Growth {
+    /// The D-trees' flux threshold `rho`: a cell holding more than this fraction of its
+    /// tree's total is subdivided.
+    pub rho: f32,
+    /// The D-trees' largest depth (the root is depth 1).
+    pub max_depth: u32,
+    /// The most bytes the whole SD-tree may take.
+    pub memory: usize,
+}
+
+/// The spatio-directional tree.
+#[derive(Clone, Debug)]
+pub struct SdTree {
+    /// The lower corner of the cube it covers.
+    min: Vec3,
+    /// The cube's edge length.
+    size: f32,
+    /// The S-tree, root first.
+    nodes: Vec<SpatialNode>,
+    /// The S-tree's leaves.
+    leaves: Vec<Leaf>,
+    /// The building trees' cell sums, every leaf's cells in one array (4 per node).
+    sums: Vec<f64>,
+    /// The `rho` the last [`SdTree::prepare`] used (larger than asked if memory was short).
+    rho: f32,
+}
+
+impl SdTree {
+    /// One leaf over the cube around `bounds` (enlarged by a thousandth so that points on the
+    /// scene's faces lie inside), with empty D-trees.
+    pub fn new(bounds: Aabb) -> Self {
+        let (min, extent) = if bounds.is_empty() {
+            (Vec3::splat(-1.0), Vec3::splat(2.0))
+        } else {
+            (bounds.min, bounds.extent())
+        };
+        let size = extent.max_element().max(1e-3) * 1.001;
+        let min = min - Vec3::splat(0.0005 * size);
+        SdTree {
+            min,
+            size,
+            nodes: vec![SpatialNode::default()],
+            leaves: vec![Leaf::new(min, Vec3::splat(size))],
+            sums: vec![0.0; 4],
+            rho: 0.0,
+        }
+    }
+
+    /// The leaves.
+    pub fn leaves(&self) -> &[Leaf] {
+        &self.leaves
+    }
+
+    /// The S-tree's nodes.
+    pub fn spatial_nodes(&self) -> &[SpatialNode] {
+        &self.nodes
+    }
+
+    /// The `rho` the building trees were made with.
+    pub fn rho(&self) -> f32 {
+        self.rho
+    }
+
+    /// The index of the leaf whose box holds `p` (points outside the cube go to the nearest
+    /// leaf).
+    #[inline]
+    pub fn leaf_at(&self, p: Vec3) -> usize {
+        let mut q = ((p - self.min) / self.size).clamp(Vec3::ZERO, Vec3::ONE);
+        let mut node = self.nodes[0];
+        while node.child != 0 {
+            let a = usize::from(node.axis);
+            let x = 2.0 * q[a];
+            let right = x >= 1.0;
+            q[a] = if right { x - 1.0 } else { x };
+            node = self.nodes[node.child as usize + usize::from(right)];
+        }
+        node.leaf as usize
+    }
+
+    /// The cube the tree covers: its lower corner and edge length.
+    pub fn cube(&self) -> (Vec3, f32) {
+        (self.min, self.size)
+    }
+
+    /// The record of value `value` for direction `wi` at leaf `leaf`.
+    #[inline]
+    pub fn record(&self, leaf: usize, wi: Vec3, value: f32) -> Record {
+        let l = &self.leaves[leaf];
+        let (node, quadrant) = l.building.cell(dir_to_square(wi));
+        Record {
+            leaf: leaf as u32,
+            slot: (l.offset + 4 * node as usize + quadrant) as u32,
+            value,
+        }
+    }
+
+    /// Nodes of the S-tree and of every D-tree (sampling and building).
+    pub fn node_count(&self) -> usize {
+        self.nodes.len()
+            + self
+                .leaves
+                .iter()
+                .map(|l| l.sampling.len() + l.building.len())
+                .sum::<usize>()
+    }
+
+    /// Bytes the tree takes: its S-tree, its leaves with both D-trees, and the building sums.
+    pub fn memory(&self) -> usize {
+        size_of::<SdTree>()
+            + self.nodes.len() * size_of::<SpatialNode>()
+            + self.leaves.iter().map(Leaf::bytes).sum::<usize>()
+    }
+
+    /// Gets the tree ready for an iteration: splits leaves that received more than
+    /// `split_above` records (if given), then makes every leaf's building topology from its
+    /// sampling tree and zeroes the building sums; all within `growth.memory` bytes as far as
+    /// a tree of one cell per leaf allows.
+    pub fn prepare(&mut self, split_above: Option<f64>, growth: &Growth) {
+        for l in &mut self.leaves {
+            l.building = QuadTree::default();
+        }
+        if let Some(threshold) = split_above {
+            self.split(threshold, growth.memory);
+        }
+        let mut rho = growth.rho;
+        loop {
+            for l in &mut self.leaves {
+                l.building = l.sampling.refined(rho, growth.max_depth);
+            }
+            if self.memory() <= growth.memory || rho >= 1.0 {
+                break;
+            }
+            rho = (2.0 * rho).max(1e-4);
+        }
+        self.rho = rho;
+        let mut offset = 0;
+        for l in &mut self.leaves {
+            l.offset = offset;
+            l.recording = 0;
+            offset += 4 * l.building.len();
+        }
+        self.sums = vec![0.0; offset];
+    }
+
+    /// Splits every leaf with more than `threshold` records, and its children while they
+    /// still have, as long as the copies fit in `memory` bytes (with room for building
+    /// trees twice the size of the sampling ones).
+    fn split(&mut self, threshold: f64, memory: usize) {
+        let mut used = self.memory();
+        let mut stack = vec![0usize];
+        while let Some(n) = stack.pop() {
+            let node = self.nodes[n];
+            if node.child == 0 {
+                let leaf = &self.leaves[node.leaf as usize];
+                let copy = 3 * leaf.bytes() + 2 * size_of::<SpatialNode>();
+                if leaf.records > threshold && used + copy <= memory {
+                    used += copy;
+                    self.split_leaf(n);
+                }
+            }
+            let child = self.nodes[n].child as usize;
+            if child != 0 {
+                stack.extend([child, child + 1]);
+            }
+        }
+    }
+
+    /// Splits leaf node `n` at the midpoint of its axis: the children inherit its sampling
+    /// tree, its learned fraction and half its records.
+    fn split_leaf(&mut self, n: usize) {
+        let SpatialNode { axis, leaf, .. } = self.nodes[n];
+        let a = usize::from(axis);
+        let parent = &mut self.leaves[leaf as usize];
+        parent.extent[a] *= 0.5;
+        parent.records *= 0.5;
+        let mut second = parent.clone();
+        second.min[a] += second.extent[a];
+        self.leaves.push(second);
+        let child = self.nodes.len() as u32;
+        let next = (axis + 1) % 3;
+        self.nodes[n].child = child;
+        self.nodes.push(SpatialNode {
+            axis: next,
+            child: 0,
+            leaf,
+        });
+        self.nodes.push(SpatialNode {
+            axis: next,
+            child: 0,
+            leaf: self.leaves.len() as u32 - 1,
+        });
+    }
+
+    /// Adds records to the building trees, in the order given.
+    pub fn merge(&mut self, records: &[Record]) {
+        for r in records {
+            self.leaves[r.leaf as usize].recording += 1;
+            self.sums[r.slot as usize] += f64::from(r.value);
+        }
+    }
+
+    /// The learned fractions of the leaves, for updates in a fixed order.
+    pub fn leaf_mut(&mut self, leaf: usize) -> &mut Leaf {
+        &mut self.leaves[leaf]
+    }
+
+    /// Ends an iteration: every leaf's building tree with its sums becomes its sampling
+    /// tree, and its records this iteration its count for the next split.
+    pub fn build(&mut self) {
+        for l in &mut self.leaves {
+            let cells = &self.sums[l.offset..l.offset + 4 * l.building.len()];
+            l.sampling = l.building.with_sums(cells);
+            l.building = QuadTree::default();
+            l.records = l.recording as f64;
+            l.recording = 0;
+        }
+        self.sums = Vec::new();
+        for l in &mut self.leaves {
+            l.offset = 0;
+        }
+    }
+
+    /// Records received so far in this iteration, over all leaves.
+    pub fn recorded(&self) -> u64 {
+        self.leaves.iter().map(|l| l.recording).sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use russian_roulette::iterative_pt::pt_core::glam::Vec2;
+
+    fn unit() -> SdTree {
+        SdTree::new(Aabb {
+            min: Vec3::ZERO,
+            max: Vec3::ONE,
+        })
+    }
+
+    const GROWTH: Growth = Growth {
+        rho: 0.01,
+        max_depth: 20,
+        memory: 1 << 30,
+    };
+
+    /// Records above the threshold split a leaf, and its children while they still have
+    /// more than the threshold (half each): 1000 records over a threshold of 200 make 8
+    /// leaves (1000 / 8 = 125), along x, y and z in turn.
+    #[test]
+    fn leaves_split_by_their_record_counts() {
+        let mut t = unit();
+        t.prepare(None, &GROWTH);
+        let records: Vec<Record> = (0..1000)
+            .map(|_| t.record(0, Vec3::Z, 1.0))
+            .collect();
+        t.merge(&records);
+        t.build();
+        t.prepare(Some(200.0), &GROWTH);
+        assert_eq!(t.leaves().len(), 8);
+        for l in t.leaves() {
+            assert_eq!(l.extent, Vec3::splat(0.5 * t.cube().1));
+            assert_eq!(l.records, 125.0);
+            assert!(l.sampling.can_sample());
+        }
+        // Every point finds the leaf whose box holds it.
+        for k in 0..200 {
+            let p = Vec3::new(
+                (k % 7) as f32 / 7.0 + 0.01,
+                (k % 5) as f32 / 5.0 + 0.02,
+                (k % 11) as f32 / 11.0 + 0.03,
+            );
+            let l = &t.leaves()[t.leaf_at(p)];
+            assert!((p - l.min).min_element() >= 0.0 && (l.min + l.extent - p).min_element() >= 0.0);
+        }
+    }
+
+    /// What is recorded becomes the sampling distribution: all records in one direction
+    /// put (almost) all the density there.
+    #[test]
+    fn records_become_the_sampling_tree() {
+        let mut t = unit();
+        t.prepare(None, &GROWTH);
+        let up = Vec3::Z;
+        let records: Vec<Record> = (0..100).map(|_| t.record(0, up, 2.0)).collect();
+        t.merge(&records);
+        t.build();
+        let s = &t.leaves()[0].sampling;
+        assert_eq!(s.total(), 200.0);
+        assert!(s.pdf(dir_to_square(up)) == 4.0, "one quadrant of the root holds it all");
+        assert_eq!(s.pdf(Vec2::new(0.1, 0.1)), 0.0);
+        // The next building tree refines the bright quadrant uniformly while a cell's share
+        // is above rho (1, 1/4, 1/16, 1/64: depth 5); iteration by iteration the refinement
+        // follows the light down to the depth cap, and no further.
+        t.prepare(None, &GROWTH);
+        assert_eq!(t.leaves()[0].building.depth(), 5);
+        for _ in 0..8 {
+            let records: Vec<Record> = (0..100).map(|_| t.record(0, up, 2.0)).collect();
+            t.merge(&records);
+            t.build();
+            t.prepare(None, &GROWTH);
+        }
+        assert_eq!(t.leaves()[0].building.depth(), 20);
+    }
+
+    /// The memory cap holds: a tiny cap stops splits and coarsens the building trees.
+    #[test]
+    fn the_memory_cap_holds() {
+        for memory in [2_000usize, 20_000, 1 << 30] {
+            let growth = Growth { memory, ..GROWTH };
+            let mut t = unit();
+            t.prepare(None, &growth);
+            for _ in 0..4 {
+                let records: Vec<Record> = (0..4000)
+                    .map(|k| {
+                        let w = crate::quadtree::square_to_dir(Vec2::new(
+                            (k % 61) as f32 / 61.0,
+                            (k % 47) as f32 / 47.0,
+                        ));
+                        let p = Vec3::new((k % 13) as f32 / 13.0, 0.5, (k % 3) as f32 / 3.0);
+                        t.record(t.leaf_at(p), w, 1.0 + (k % 5) as f32)
+                    })
+                    .collect();
+                t.merge(&records);
+                t.build();
+                t.prepare(Some(100.0), &growth);
+                if memory < 1 << 20 {
+                    assert!(t.memory() <= memory, "{} > {memory}", t.memory());
+                }
+            }
+            if memory == 1 << 30 {
+                assert!(t.memory() > 20_000, "a large cap lets it grow: {}", t.memory());
+            }
+        }
+    }
+}

@@ -1,0 +1,143 @@
+//! Stage 6's entry: path guiding on stage 5's loop, with its parameters.
+
+use crate::guide::{Fraction, SpatialFilter};
+use crate::learn::MIN_FRACTION;
+use crate::sdtree::Growth;
+use crate::technique::{PathGuiding, Training};
+use russian_roulette::iterative_pt::pt_core::Scene;
+use russian_roulette::iterative_pt::pt_core::light::LightSelect;
+use russian_roulette::iterative_pt::pt_core::light_sampler::LightSampler;
+use russian_roulette::iterative_pt::pt_core::params::{Kind, Param, Params, UNLIMITED};
+use russian_roulette::iterative_pt::pt_core::technique::{
+    Stage, StageError, Technique, Transport,
+};
+use russian_roulette::iterative_pt::{SAMPLING, sampling};
+use russian_roulette::{MAX_DEPTH, RR, RR_MIN_DEPTH, Rule, roulette};
+
+/// The D-trees' flux threshold `rho` of the paper.
+pub const RHO: f32 = 0.01;
+
+/// The D-trees' depth cap of the paper.
+pub const DTREE_MAX_DEPTH: u32 = 20;
+
+/// `--bsdf-fraction`: the probability `alpha` of sampling the BSDF instead of the guide.
+pub const BSDF_FRACTION: Param = Param {
+    name: "bsdf-fraction",
+    kind: Kind::Text {
+        syntax: "ALPHA|learn",
+        check: |text| parse_fraction(text).map(|_| ()),
+    },
+    default: "0.5",
+    help: "probability alpha of sampling the BSDF rather than the guide (0 < alpha <= 1; 1 is no guiding), or learn: each spatial leaf learns its own",
+};
+
+/// `--spatial-filter`: where a record goes.
+pub const SPATIAL_FILTER: Param = Param {
+    name: "spatial-filter",
+    kind: Kind::Choice(&["none", "stochastic"]),
+    default: "none",
+    help: "records go to the vertex's leaf, or to the leaf of the vertex jittered within a box of its leaf's size (stochastic)",
+};
+
+/// `--pass-spp`: samples per pixel of one training pass.
+pub const PASS_SPP: Param = Param {
+    name: "pass-spp",
+    kind: Kind::Count { min: 1, max: 1024 },
+    default: "4",
+    help: "samples per pixel of one pass; iteration k renders 2^k passes",
+};
+
+/// `--spatial-threshold`: the S-tree's split constant `c`.
+pub const SPATIAL_THRESHOLD: Param = Param {
+    name: "spatial-threshold",
+    kind: Kind::Count {
+        min: 1,
+        max: u32::MAX,
+    },
+    default: "12000",
+    help: "a spatial leaf splits before iteration k when it got more than c sqrt(2^k pass-spp / 4) records",
+};
+
+/// `--guiding-memory`: the SD-tree's memory cap.
+pub const GUIDING_MEMORY: Param = Param {
+    name: "guiding-memory",
+    kind: Kind::Number { min: 0.001, max: 1e6 },
+    default: "64",
+    help: "megabytes the SD-tree may take (both D-trees of every leaf, the building sums, the S-tree); past it, leaves stop splitting and rho grows",
+};
+
+/// The fraction `--bsdf-fraction` names, or what is wrong with it.
+pub fn parse_fraction(text: &str) -> Result<Fraction, String> {
+    if text == "learn" {
+        return Ok(Fraction::Learned);
+    }
+    match text.parse::<f32>() {
+        Ok(a) if a > 0.0 && a <= 1.0 => Ok(Fraction::Fixed(a)),
+        _ => Err(format!(
+            "expected learn or a probability 0 < alpha <= 1 (the learned one stays in [{MIN_FRACTION}, {}])",
+            1.0 - MIN_FRACTION
+        )),
+    }
+}
+
+/// Stage 6: path guiding.
+pub const STAGE: Stage = Stage {
+    name: "path-guiding",
+    lecture: Some("lectures/06-path-guiding.md"),
+    summary: "practical path guiding: directions drawn from an SD-tree of incident light learned from earlier paths, mixed with BSDF sampling",
+    transport: Transport::Full,
+    params: &[
+        MAX_DEPTH,
+        SAMPLING,
+        RR,
+        RR_MIN_DEPTH,
+        BSDF_FRACTION,
+        SPATIAL_FILTER,
+        PASS_SPP,
+        SPATIAL_THRESHOLD,
+        GUIDING_MEMORY,
+    ],
+    variants: &[
+        "",
+        "--sampling bsdf",
+        "--bsdf-fraction learn --spatial-filter stochastic --pass-spp 1",
+    ],
+    build,
+};
+
+/// The technique the parameters describe.
+pub fn path_guiding(params: &Params, scene: &Scene) -> Result<PathGuiding, StageError> {
+    let max_depth = params.depth(MAX_DEPTH.name);
+    let termination = roulette(params);
+    if termination.rule == Rule::None && max_depth == UNLIMITED {
+        return Err(StageError::Unsuitable(
+            "--rr none with --max-depth unlimited never ends a path that stays in a closed scene; give a number of bounces or a roulette rule".into(),
+        ));
+    }
+    let fraction = parse_fraction(params.text(BSDF_FRACTION.name)).expect("the table checked it");
+    let filter = match params.text(SPATIAL_FILTER.name) {
+        "stochastic" => SpatialFilter::Stochastic,
+        _ => SpatialFilter::None,
+    };
+    Ok(PathGuiding {
+        max_depth,
+        sampling: sampling(params),
+        roulette: termination,
+        lights: LightSampler::new(scene, LightSelect::Power),
+        training: Training {
+            pass_spp: params.count(PASS_SPP.name),
+            split: f64::from(params.count(SPATIAL_THRESHOLD.name)),
+            growth: Growth {
+                rho: RHO,
+                max_depth: DTREE_MAX_DEPTH,
+                memory: (params.number(GUIDING_MEMORY.name) * 1e6) as usize,
+            },
+            fraction,
+            filter,
+        },
+    })
+}
+
+fn build(params: &Params, scene: &Scene) -> Result<Box<dyn Technique>, StageError> {
+    Ok(Box::new(path_guiding(params, scene)?))
+}

@@ -1,0 +1,315 @@
+//! The guided path tracer as a technique that learns while it renders: iterations of
+//! doubling length, each sampling from the SD-tree the previous one built.
+
+use crate::guide::{Fraction, Guide, GuideRecorder, SpatialFilter, TileRecords};
+use crate::sdtree::{Growth, SdTree};
+use russian_roulette::iterative_pt::PathTracer;
+use russian_roulette::iterative_pt::Sampling;
+use russian_roulette::iterative_pt::policy::{NoRecorder, Recorder};
+use russian_roulette::iterative_pt::pt_core::film::Film;
+use russian_roulette::iterative_pt::pt_core::light_sampler::LightSampler;
+use russian_roulette::iterative_pt::pt_core::params::depth_name;
+use russian_roulette::iterative_pt::pt_core::render::{
+    PassStats, Progress, Render, RenderSettings, RenderStats, Renderer, Stopwatch,
+};
+use russian_roulette::iterative_pt::pt_core::{Integrator, Scene, Technique};
+use russian_roulette::iterative_pt::policy::Termination;
+use russian_roulette::Roulette;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// How the guide learns.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Training {
+    /// Samples per pixel of one pass; iteration `k` renders `2^k` passes.
+    pub pass_spp: u32,
+    /// The S-tree's split constant `c`: before iteration `k` a leaf splits when it received
+    /// more than `c sqrt(2^k pass_spp / 4)` records in iteration `k - 1` (the paper's
+    /// `c = 12000` at 4 spp per pass).
+    pub split: f64,
+    /// The D-trees' flux threshold, depth cap and the memory cap.
+    pub growth: Growth,
+    /// The BSDF-sampling fraction.
+    pub fraction: Fraction,
+    /// Where records go.
+    pub filter: SpatialFilter,
+}
+
+/// Path guiding (Müller, Gross and Novák 2017) on stage 5's path loop with roulette.
+///
+/// The estimator of every pixel is the path loop's,
+///
+/// ```text
+/// L ≈ sum over vertices x_k of beta_k (w_e Le(x_k) + w_l Ld(x_k)),
+/// beta_{k+1} = beta_k fr(x_k) |cos(theta_k)| / q(w_k) / (1 - q_rr),
+/// q(w) = alpha p_bsdf(w) + (1 - alpha) p_guide(x_k, w)
+/// ```
+///
+/// with the directions drawn from the one-sample mixture `q` of BSDF sampling and the learned
+/// incident radiance ([`Guide`]); unbiased for any learned distribution, since `q` is the
+/// density the directions were drawn with and BSDF sampling keeps every direction the BSDF
+/// reaches possible.
+///
+/// Iteration `k` renders `2^k` passes of `pass_spp` samples per pixel with the SD-tree built
+/// by iteration `k - 1` (iteration 0 samples the BSDF alone), recording into the tree for
+/// iteration `k + 1`. The last iteration gets at least half the budget: with a sample
+/// budget, an iteration that would leave less than twice its own length takes all that
+/// remains (as in the paper); with a time limit, training stops once it would pass half the
+/// time (training counts in the time), and the last iteration renders until the limit. The
+/// image is the last iteration's alone: earlier iterations sampled from worse
+/// distributions, and the last one has at least half the samples.
+#[derive(Clone, Debug)]
+pub struct PathGuiding {
+    /// Longest path kept, in bounces.
+    pub max_depth: u32,
+    /// Estimators combined at each vertex (light sampling, direction sampling, both).
+    pub sampling: Sampling,
+    /// Stage 5's roulette.
+    pub roulette: Roulette,
+    /// How light samples choose a light.
+    pub lights: LightSampler,
+    /// How the guide learns.
+    pub training: Training,
+}
+
+/// What one finished iteration rendered, for a caller that watches the learning.
+pub struct Iteration<'a> {
+    /// Its index `k` (from 0).
+    pub index: u32,
+    /// Its samples per pixel.
+    pub spp: u32,
+    /// Seconds on the render's clock since the render began, when it ended.
+    pub seconds: f64,
+    /// Its image.
+    pub film: &'a Film,
+    /// The tree it sampled from (its sampling trees) and recorded into (its building trees).
+    pub tree: &'a SdTree,
+    /// Whether it was the last (its image is the render's).
+    pub last: bool,
+}
+
+impl PathGuiding {
+    /// The path loop with the guide and recorder `recorder`, sampling from `tree`.
+    fn tracer<'a, R: Recorder>(
+        &self,
+        tree: &'a SdTree,
+        recorder: R,
+    ) -> PathTracer<Roulette, Guide<'a>, R> {
+        PathTracer {
+            max_depth: self.max_depth,
+            sampling: self.sampling,
+            lights: self.lights.clone(),
+            termination: self.roulette,
+            directions: Guide {
+                tree,
+                fraction: self.training.fraction,
+            },
+            recorder,
+        }
+    }
+
+    /// Renders as [`Technique::render`] does, calling `on_iteration` after every iteration.
+    pub fn render_iterations(
+        &self,
+        scene: &Scene,
+        settings: &RenderSettings,
+        progress: &Progress<'_>,
+        mut on_iteration: impl FnMut(&Iteration<'_>),
+    ) -> Render {
+        let watch = Stopwatch::start(settings.clock, settings.threads);
+        let renderer = Renderer::new(scene, settings);
+        let t = &self.training;
+        let pass_spp = t.pass_spp.max(1);
+        let mut tree = SdTree::new(scene.bounds());
+        let mut stats = RenderStats::default();
+        let mut film;
+        let (mut done, mut k) = (0u32, 0u32);
+        let (mut training_seconds, mut last_length) = (0.0f64, 0.0f64);
+        let (mut peak_memory, mut peak_nodes, mut records) = (0usize, 0usize, 0u64);
+        // Room for the next pass's records in each tile: the previous pass's largest.
+        let mut room = (0usize, 0usize);
+        let tiles_done = AtomicUsize::new(0);
+        let tile_count = renderer.tile_count();
+        loop {
+            let remaining = settings.spp - done;
+            let planned = pass_spp.saturating_mul(1 << k.min(24));
+            let mut last = remaining.saturating_sub(planned) < planned.saturating_mul(2);
+            if let Some(limit) = settings.time_limit {
+                last |= k > 0 && training_seconds + 2.0 * last_length > 0.5 * limit;
+            }
+            if !last {
+                let split = (k > 0).then(|| {
+                    t.split * (f64::from(1u32 << k.min(24)) * f64::from(pass_spp) / 4.0).sqrt()
+                });
+                tree.prepare(split, &t.growth);
+                peak_memory = peak_memory.max(tree.memory());
+                peak_nodes = peak_nodes.max(tree.node_count());
+            }
+            film = Film::new(settings.width, settings.height);
+            let start = watch.seconds();
+            let mut target = if last { remaining } else { planned };
+            let mut rendered = 0u32;
+            while rendered < target {
+                let mut n = pass_spp.min(target - rendered);
+                if let Some(limit) = settings.time_limit {
+                    let now = watch.seconds();
+                    let per_spp = if rendered > 0 {
+                        (now - start) / f64::from(rendered)
+                    } else if k > 0 {
+                        last_length / f64::from(pass_spp << (k - 1).min(24))
+                    } else {
+                        0.0
+                    };
+                    if !last && now + per_spp * f64::from(n) > 0.5 * limit && per_spp > 0.0 {
+                        last = true;
+                        target = remaining;
+                    }
+                    if last {
+                        if rendered == 0 {
+                            n = 1;
+                        } else {
+                            let affordable = ((limit - now) / per_spp.max(1e-12)).floor();
+                            if affordable < 1.0 {
+                                break;
+                            }
+                            n = (affordable.min(f64::from(u32::MAX)) as u32)
+                                .min(rendered.max(pass_spp))
+                                .min(target - rendered);
+                        }
+                    }
+                }
+                let range = done + rendered..done + rendered + n;
+                let tile_done = || {
+                    let d = tiles_done.fetch_add(1, Ordering::Relaxed) + 1;
+                    progress(match settings.time_limit {
+                        Some(limit) => (watch.seconds() / limit).min(1.0),
+                        None => {
+                            let per_tile = f64::from(n) / tile_count as f64;
+                            (f64::from(done + rendered) + per_tile * d as f64)
+                                / f64::from(settings.spp.max(1))
+                        }
+                    });
+                };
+                tiles_done.store(0, Ordering::Relaxed);
+                let pass = if last {
+                    let tracer = self.tracer(&tree, NoRecorder);
+                    renderer
+                        .pass(
+                            &mut film,
+                            range,
+                            || (),
+                            |_, ray, sampler| tracer.li(ray, scene, sampler),
+                            &tile_done,
+                        )
+                        .1
+                } else {
+                    let recorder = GuideRecorder {
+                        tree: &tree,
+                        fraction: t.fraction,
+                        filter: t.filter,
+                    };
+                    let tracer = self.tracer(&tree, recorder);
+                    let (tiles, pass) = renderer.pass(
+                        &mut film,
+                        range,
+                        || TileRecords::with_capacity(room.0, room.1),
+                        |state, ray, sampler| {
+                            let (l, path) = tracer.trace(ray, scene, sampler);
+                            tracer.recorder.commit(&path, sampler, state);
+                            l
+                        },
+                        &tile_done,
+                    );
+                    room = merge(&mut tree, &tiles);
+                    pass
+                };
+                add(&mut stats, &pass);
+                rendered += n;
+            }
+            done += rendered;
+            let now = watch.seconds();
+            if !last {
+                records += tree.recorded();
+            }
+            on_iteration(&Iteration {
+                index: k,
+                spp: rendered,
+                seconds: now,
+                film: &film,
+                tree: &tree,
+                last,
+            });
+            if last {
+                break;
+            }
+            tree.build();
+            training_seconds = watch.seconds();
+            last_length = training_seconds - start;
+            k += 1;
+        }
+        stats.spp = done;
+        stats.samples = u64::from(settings.width) * u64::from(settings.height) * u64::from(done);
+        (stats.seconds, stats.wall_seconds, stats.cpu_seconds) = watch.read();
+        stats.details = vec![
+            ("guiding_iterations", f64::from(k + 1)),
+            ("guiding_final_spp", film.pixels.first().map_or(0.0, |p| p.count() as f64)),
+            ("guiding_training_seconds", training_seconds),
+            (
+                "guiding_training_share",
+                training_seconds / stats.seconds.max(1e-9),
+            ),
+            ("guiding_spatial_leaves", tree.leaves().len() as f64),
+            ("guiding_nodes", peak_nodes as f64),
+            ("guiding_memory_mb", peak_memory as f64 / 1e6),
+            ("guiding_records", records as f64),
+            ("guiding_rho", f64::from(tree.rho())),
+        ];
+        Render { film, stats }
+    }
+}
+
+/// Merges the tiles' records into the tree in tile order, and returns the most records and
+/// fraction samples one tile held (room to reserve for the next pass).
+fn merge(tree: &mut SdTree, tiles: &[TileRecords]) -> (usize, usize) {
+    let mut room = (0, 0);
+    for tile in tiles {
+        tree.merge(&tile.records);
+        for s in &tile.fractions {
+            tree.leaf_mut(s.leaf as usize).fraction.learn(s);
+        }
+        room = (
+            room.0.max(tile.records.len()),
+            room.1.max(tile.fractions.len()),
+        );
+    }
+    room
+}
+
+fn add(stats: &mut RenderStats, pass: &PassStats) {
+    stats.rays += pass.rays;
+    stats.nonfinite_samples += pass.nonfinite_samples;
+}
+
+impl Technique for PathGuiding {
+    fn name(&self) -> String {
+        let filter = match self.training.filter {
+            SpatialFilter::None => "",
+            SpatialFilter::Stochastic => "-filtered",
+        };
+        format!(
+            "path-{}-d{}{}{}{filter}",
+            self.sampling.name(),
+            depth_name(self.max_depth),
+            self.roulette.name(),
+            self.training.fraction.name()
+        )
+    }
+
+    fn render(
+        &mut self,
+        scene: &Scene,
+        settings: &RenderSettings,
+        progress: &Progress<'_>,
+    ) -> Render {
+        self.render_iterations(scene, settings, progress, |_| {})
+    }
+}
