@@ -114,6 +114,17 @@ impl Reference {
         self.noise.iter().sum::<f64>() / self.noise.len().max(1) as f64
     }
 
+    /// The share of pixels of `image` (linear RGB, row-major) with a channel more than
+    /// `threshold` away from the reference.
+    pub fn share_off(&self, image: &[f32], threshold: f32) -> f64 {
+        let off = image
+            .chunks(3)
+            .zip(self.image.chunks(3))
+            .filter(|(a, r)| a.iter().zip(*r).any(|(a, r)| (a - r).abs() > threshold))
+            .count();
+        off as f64 / (image.len() / 3).max(1) as f64
+    }
+
     /// The MSE of [`Reference::errors`].
     pub fn mse(&self, image: &[f32], keep: impl Fn(usize) -> bool) -> f64 {
         self.errors(image, keep).0
@@ -152,5 +163,7 @@ mod tests {
         assert_eq!(reference.mse(&image, |_| false), 0.0);
         let (_, relmse) = reference.errors(&image, |p| p == 0);
         assert!((relmse - 0.75 / 1.01).abs() < 1e-12);
+        assert_eq!(reference.share_off(&image, 0.5), 0.5);
+        assert_eq!(reference.share_off(&image, 1.0), 0.0);
     }
 }
