@@ -277,27 +277,60 @@ pub fn cornell_ceiling() -> Scene {
 /// through the slit after bouncing off the second room's walls (the layout of
 /// `path-guiding-and-rr.md`).
 pub fn two_rooms() -> Scene {
-    let mut b = SceneBuilder::new(
-        "two-rooms",
-        look_at([2.0, 1.5, 0.3], [2.0, 1.2, 4.0], 60.0),
-    );
+    let mut b = SceneBuilder::new("two-rooms", look_at([2.0, 1.5, 0.3], [2.0, 1.2, 4.0], 60.0));
     let wall = b.material(Material::Diffuse {
         albedo: Texture::Constant(Rgb::splat(0.7)),
         two_sided: true,
     });
     let black = b.material(Material::diffuse(Rgb::BLACK));
     let (w, h, d) = (4.0, 3.0, 7.0);
-    b.shape(rect([0.0, 0.0, 0.0], [0.0, 0.0, d], [w, 0.0, 0.0]), wall, None); // floor
-    b.shape(rect([0.0, h, 0.0], [w, 0.0, 0.0], [0.0, 0.0, d]), wall, None); // ceiling
-    b.shape(rect([0.0, 0.0, 0.0], [0.0, h, 0.0], [0.0, 0.0, d]), wall, None); // left
-    b.shape(rect([w, 0.0, 0.0], [0.0, 0.0, d], [0.0, h, 0.0]), wall, None); // right
-    b.shape(rect([0.0, 0.0, 0.0], [w, 0.0, 0.0], [0.0, h, 0.0]), wall, None); // behind the camera
-    b.shape(rect([0.0, 0.0, d], [0.0, h, 0.0], [w, 0.0, 0.0]), wall, None); // far wall
+    b.shape(
+        rect([0.0, 0.0, 0.0], [0.0, 0.0, d], [w, 0.0, 0.0]),
+        wall,
+        None,
+    ); // floor
+    b.shape(
+        rect([0.0, h, 0.0], [w, 0.0, 0.0], [0.0, 0.0, d]),
+        wall,
+        None,
+    ); // ceiling
+    b.shape(
+        rect([0.0, 0.0, 0.0], [0.0, h, 0.0], [0.0, 0.0, d]),
+        wall,
+        None,
+    ); // left
+    b.shape(
+        rect([w, 0.0, 0.0], [0.0, 0.0, d], [0.0, h, 0.0]),
+        wall,
+        None,
+    ); // right
+    b.shape(
+        rect([0.0, 0.0, 0.0], [w, 0.0, 0.0], [0.0, h, 0.0]),
+        wall,
+        None,
+    ); // behind the camera
+    b.shape(
+        rect([0.0, 0.0, d], [0.0, h, 0.0], [w, 0.0, 0.0]),
+        wall,
+        None,
+    ); // far wall
     // The wall between the rooms, around the slit.
     let (x0, x1, top) = (1.9, 2.1, 2.4);
-    b.shape(rect([0.0, 0.0, 4.0], [x0, 0.0, 0.0], [0.0, h, 0.0]), wall, None);
-    b.shape(rect([x1, 0.0, 4.0], [w - x1, 0.0, 0.0], [0.0, h, 0.0]), wall, None);
-    b.shape(rect([x0, top, 4.0], [x1 - x0, 0.0, 0.0], [0.0, h - top, 0.0]), wall, None);
+    b.shape(
+        rect([0.0, 0.0, 4.0], [x0, 0.0, 0.0], [0.0, h, 0.0]),
+        wall,
+        None,
+    );
+    b.shape(
+        rect([x1, 0.0, 4.0], [w - x1, 0.0, 0.0], [0.0, h, 0.0]),
+        wall,
+        None,
+    );
+    b.shape(
+        rect([x0, top, 4.0], [x1 - x0, 0.0, 0.0], [0.0, h - top, 0.0]),
+        wall,
+        None,
+    );
     b.shape(
         rect([2.5, 1.0, 4.3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
         black,

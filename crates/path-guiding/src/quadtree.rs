@@ -164,7 +164,7 @@ impl QuadTree {
         let (mut origin, mut size, mut pdf) = (Vec2::ZERO, 1.0f32, 1.0f32);
         loop {
             let total = node.total();
-            if !(total > 0.0) {
+            if total.is_nan() || total <= 0.0 {
                 return None;
             }
             // The first quadrant whose running sum exceeds u total; rounding can push u past
@@ -244,7 +244,7 @@ impl QuadTree {
     pub fn refined(&self, rho: f32, max_depth: u32) -> QuadTree {
         let total = self.total();
         let mut nodes = vec![QuadNode::default()];
-        if !(total > 0.0) {
+        if total.is_nan() || total <= 0.0 {
             return QuadTree { nodes };
         }
         // (new node, shares of its four quadrants, the old node they came from, its depth)
@@ -357,7 +357,10 @@ mod tests {
             let w = square_to_dir(u);
             assert!((w.length() - 1.0).abs() < 1e-5);
             let back = dir_to_square(w);
-            assert!((back - u).abs().max_element() < 1e-5, "{u} -> {w} -> {back}");
+            assert!(
+                (back - u).abs().max_element() < 1e-5,
+                "{u} -> {w} -> {back}"
+            );
         }
     }
 

@@ -347,9 +347,7 @@ mod tests {
     fn leaves_split_by_their_record_counts() {
         let mut t = unit();
         t.prepare(None, &GROWTH);
-        let records: Vec<Record> = (0..1000)
-            .map(|_| t.record(0, Vec3::Z, 1.0))
-            .collect();
+        let records: Vec<Record> = (0..1000).map(|_| t.record(0, Vec3::Z, 1.0)).collect();
         t.merge(&records);
         t.build();
         t.prepare(Some(200.0), &GROWTH);
@@ -367,7 +365,9 @@ mod tests {
                 (k % 11) as f32 / 11.0 + 0.03,
             );
             let l = &t.leaves()[t.leaf_at(p)];
-            assert!((p - l.min).min_element() >= 0.0 && (l.min + l.extent - p).min_element() >= 0.0);
+            assert!(
+                (p - l.min).min_element() >= 0.0 && (l.min + l.extent - p).min_element() >= 0.0
+            );
         }
     }
 
@@ -383,7 +383,10 @@ mod tests {
         t.build();
         let s = &t.leaves()[0].sampling;
         assert_eq!(s.total(), 200.0);
-        assert!(s.pdf(dir_to_square(up)) == 4.0, "one quadrant of the root holds it all");
+        assert!(
+            s.pdf(dir_to_square(up)) == 4.0,
+            "one quadrant of the root holds it all"
+        );
         assert_eq!(s.pdf(Vec2::new(0.1, 0.1)), 0.0);
         // The next building tree refines the bright quadrant uniformly while a cell's share
         // is above rho (1, 1/4, 1/16, 1/64: depth 5); iteration by iteration the refinement
@@ -425,7 +428,11 @@ mod tests {
                 }
             }
             if memory == 1 << 30 {
-                assert!(t.memory() > 20_000, "a large cap lets it grow: {}", t.memory());
+                assert!(
+                    t.memory() > 20_000,
+                    "a large cap lets it grow: {}",
+                    t.memory()
+                );
             }
         }
     }

@@ -8,9 +8,7 @@ use russian_roulette::iterative_pt::pt_core::Scene;
 use russian_roulette::iterative_pt::pt_core::light::LightSelect;
 use russian_roulette::iterative_pt::pt_core::light_sampler::LightSampler;
 use russian_roulette::iterative_pt::pt_core::params::{Kind, Param, Params, UNLIMITED};
-use russian_roulette::iterative_pt::pt_core::technique::{
-    Stage, StageError, Technique, Transport,
-};
+use russian_roulette::iterative_pt::pt_core::technique::{Stage, StageError, Technique, Transport};
 use russian_roulette::iterative_pt::{SAMPLING, sampling};
 use russian_roulette::{MAX_DEPTH, RR, RR_MIN_DEPTH, Rule, roulette};
 
@@ -61,7 +59,10 @@ pub const SPATIAL_THRESHOLD: Param = Param {
 /// `--guiding-memory`: the SD-tree's memory cap.
 pub const GUIDING_MEMORY: Param = Param {
     name: "guiding-memory",
-    kind: Kind::Number { min: 0.001, max: 1e6 },
+    kind: Kind::Number {
+        min: 0.001,
+        max: 1e6,
+    },
     default: "64",
     help: "megabytes the SD-tree may take (both D-trees of every leaf, the building sums, the S-tree); past it, leaves stop splitting and rho grows",
 };

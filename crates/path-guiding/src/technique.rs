@@ -3,8 +3,10 @@
 
 use crate::guide::{Fraction, Guide, GuideRecorder, SpatialFilter, TileRecords};
 use crate::sdtree::{Growth, SdTree};
+use russian_roulette::Roulette;
 use russian_roulette::iterative_pt::PathTracer;
 use russian_roulette::iterative_pt::Sampling;
+use russian_roulette::iterative_pt::policy::Termination;
 use russian_roulette::iterative_pt::policy::{NoRecorder, Recorder};
 use russian_roulette::iterative_pt::pt_core::film::Film;
 use russian_roulette::iterative_pt::pt_core::light_sampler::LightSampler;
@@ -13,8 +15,6 @@ use russian_roulette::iterative_pt::pt_core::render::{
     PassStats, Progress, Render, RenderSettings, RenderStats, Renderer, Stopwatch,
 };
 use russian_roulette::iterative_pt::pt_core::{Integrator, Scene, Technique};
-use russian_roulette::iterative_pt::policy::Termination;
-use russian_roulette::Roulette;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// How the guide learns.
@@ -251,7 +251,10 @@ impl PathGuiding {
         (stats.seconds, stats.wall_seconds, stats.cpu_seconds) = watch.read();
         stats.details = vec![
             ("guiding_iterations", f64::from(k + 1)),
-            ("guiding_final_spp", film.pixels.first().map_or(0.0, |p| p.count() as f64)),
+            (
+                "guiding_final_spp",
+                film.pixels.first().map_or(0.0, |p| p.count() as f64),
+            ),
             ("guiding_training_seconds", training_seconds),
             (
                 "guiding_training_share",
