@@ -124,9 +124,9 @@ impl DirectionSampler for Guide<'_> {
 }
 
 /// The most vertices of a path that are recorded: later vertices are rendered as usual but
-/// teach the guide nothing (with roulette almost no path gets there; on the built-in scenes
-/// less than one path in a million).
-pub const MAX_VERTICES: usize = 32;
+/// teach the guide nothing. With roulette few paths get there (on `cornell`, about one in
+/// ten thousand); a small array keeps the per-path state cheap to create.
+pub const MAX_VERTICES: usize = 16;
 
 /// One recorded vertex of a path.
 #[derive(Clone, Copy, Debug, Default)]
@@ -139,9 +139,9 @@ struct Vertex {
     pdf: f32,
     /// The path throughput after the bounce, before roulette: `beta fr |cos| / pdf`.
     throughput: Rgb,
-    /// The radiance added to the path's estimate after the vertex (in units of the
-    /// camera's: `throughput` times the incident radiance).
-    radiance: Rgb,
+    /// The path's radiance estimate when the vertex was recorded: what is added after it
+    /// (the path's final estimate less this) arrived through it.
+    before: Rgb,
     /// For the learned fraction: `fr |cos|`, the densities of the two techniques, and the
     /// leaf that chose between them (`u32::MAX`: no guiding there).
     f_cos: Rgb,
@@ -150,11 +150,13 @@ struct Vertex {
     leaf: u32,
 }
 
-/// What the recorder keeps of a path: its first [`MAX_VERTICES`] non-delta vertices, in a
-/// fixed-capacity array (no allocation per sample).
+/// What the recorder keeps of a path: its radiance estimate so far and its first
+/// [`MAX_VERTICES`] non-delta vertices, in a fixed-capacity array (no allocation per
+/// sample).
 #[derive(Clone, Copy, Debug)]
 pub struct GuidePath {
     len: usize,
+    total: Rgb,
     vertices: [Vertex; MAX_VERTICES],
 }
 
@@ -162,6 +164,7 @@ impl Default for GuidePath {
     fn default() -> Self {
         GuidePath {
             len: 0,
+            total: Rgb::BLACK,
             vertices: [Vertex::default(); MAX_VERTICES],
         }
     }
@@ -211,6 +214,7 @@ impl Recorder for GuideRecorder<'_> {
             wi: s.wi,
             pdf: s.pdf,
             throughput: beta * s.weight,
+            before: path.total,
             leaf: u32::MAX,
             ..Vertex::default()
         };
@@ -230,9 +234,7 @@ impl Recorder for GuideRecorder<'_> {
 
     #[inline]
     fn radiance(&self, path: &mut GuidePath, l: Rgb) {
-        for v in &mut path.vertices[..path.len] {
-            v.radiance += l;
-        }
+        path.total += l;
     }
 }
 
@@ -260,14 +262,18 @@ impl GuideRecorder<'_> {
     /// `sampler`, after the path's own numbers).
     pub fn commit(&self, path: &GuidePath, sampler: &mut Sampler, out: &mut TileRecords) {
         for v in &path.vertices[..path.len] {
-            // Li per channel: the light after the vertex over the throughput to it.
+            // Li per channel: the light added after the vertex (never negative; rounding
+            // of the difference could make it so) over the throughput to it.
             let t = v.throughput.to_array();
-            let r = v.radiance.to_array();
-            let li = Rgb::new(
-                if t[0] > 0.0 { r[0] / t[0] } else { 0.0 },
-                if t[1] > 0.0 { r[1] / t[1] } else { 0.0 },
-                if t[2] > 0.0 { r[2] / t[2] } else { 0.0 },
-            );
+            let r = (path.total - v.before).to_array();
+            let li = |c: usize| {
+                if t[c] > 0.0 {
+                    r[c].max(0.0) / t[c]
+                } else {
+                    0.0
+                }
+            };
+            let li = Rgb::new(li(0), li(1), li(2));
             let value = li.average() / v.pdf;
             if !value.is_finite() {
                 continue;
