@@ -166,6 +166,35 @@ exercise-rr-min-depth:
     done
     cargo run --release -q -- bench --scene cornell --width 128 --height 128 --time 2 --reference-spp 2048 "${args[@]}" --json out/exercises/rr-min-depth.json
 
+# ---- Lecture 6: path guiding ----
+
+# Lecture 6, predict then measure: stage 5 against path guiding at equal time (8 s each, training included) on two-rooms, cornell-ceiling and cornell.  (pt reference --stage path-guiding ...; pt bench --variant ... --time 8 --clock cpu)
+exercise-guiding:
+    #!/usr/bin/env bash
+    set -euo pipefail
+    mkdir -p out/exercises
+    for scene in two-rooms:96 cornell-ceiling:128 cornell:128; do
+        height=${scene#*:}
+        scene=${scene%:*}
+        size="--scene $scene --width 128 --height $height"
+        cargo run --release -q -- reference --stage path-guiding $size --spp 8192 --out out/exercises/$scene-guided-reference.exr
+        echo "$scene:"
+        cargo run --release -q -- bench $size --time 8 --clock cpu --reference out/exercises/$scene-guided-reference.exr --variant "russian-roulette" --variant "russian-roulette --sampling bsdf" --variant "path-guiding" --json out/exercises/guiding-$scene.json
+    done
+
+# Lecture 6, tune: the BSDF fraction alpha of path guiding from 0.1 to 0.9 on cornell-ceiling at equal time (6 s each).  (pt bench --variant "path-guiding --bsdf-fraction A" ...)
+exercise-alpha:
+    #!/usr/bin/env bash
+    set -euo pipefail
+    mkdir -p out/exercises
+    size="--scene cornell-ceiling --width 128 --height 128"
+    cargo run --release -q -- reference --stage path-guiding $size --spp 8192 --out out/exercises/cornell-ceiling-guided-reference.exr
+    args=()
+    for a in 0.1 0.25 0.5 0.75 0.9 1; do
+        args+=(--variant "path-guiding --bsdf-fraction $a")
+    done
+    cargo run --release -q -- bench $size --time 6 --clock cpu --reference out/exercises/cornell-ceiling-guided-reference.exr "${args[@]}" --json out/exercises/alpha.json
+
 # Peer benchmark against Mitsuba 3 on cornell at equal time: seconds, MSE, efficiency table (installs Mitsuba into target/peer-venv; see bench/peer/README.md).  (python3 bench/peer/peer_bench.py)
 peer-bench *ARGS:
     python3 bench/peer/peer_bench.py {{ARGS}}

@@ -113,3 +113,30 @@ fn roulette_rules_on_cornell_spheres() {
         insta::assert_binary_snapshot!(&format!("roulette-{file}.png"), png_bytes(&r));
     }
 }
+
+/// Stage 6 on `cornell-ceiling` (64x64, 60 spp: iterations of 4, 8 and 16 spp train the
+/// guide, the last 32 make the image), with the paper's guide and with the learned fraction
+/// and the stochastic filter: the learned tree decides every guided direction, so any change
+/// to learning or sampling shows.
+#[test]
+fn path_guiding_on_cornell_ceiling() {
+    if !pt_tests::checks("path-guiding") {
+        return; // the quadtree's sampling is lecture 6's exercise
+    }
+    let scene = builtin::cornell_ceiling();
+    for (name, options) in [
+        ("paper", ""),
+        (
+            "learned",
+            "--bsdf-fraction learn --spatial-filter stochastic",
+        ),
+    ] {
+        let r = render_stage(
+            "path-guiding",
+            options,
+            &scene,
+            &RenderSettings::new(64, 64, 60),
+        );
+        insta::assert_binary_snapshot!(&format!("guiding-{name}.png"), png_bytes(&r));
+    }
+}

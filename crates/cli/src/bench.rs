@@ -16,6 +16,7 @@ use pt_core::params::depth_name;
 use pt_core::render::{Clock, RenderSettings};
 use pt_core::technique::Transport;
 use serde::Serialize;
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -96,6 +97,9 @@ pub struct Row {
     pub efficiency: f64,
     /// `1 / (relMSE x seconds)`.
     pub efficiency_relmse: f64,
+    /// The technique's own statistics (`RenderStats::details`, e.g. path guiding's node
+    /// count, memory and training share), by name; empty for most stages.
+    pub details: BTreeMap<&'static str, f64>,
 }
 
 /// The bench's JSON.
@@ -448,6 +452,7 @@ fn measure(variant: &str, render: &pt_core::render::Render, reference: &Referenc
         relmse,
         efficiency: metrics::efficiency(mse, seconds),
         efficiency_relmse: metrics::efficiency(relmse, seconds),
+        details: render.stats.details.iter().copied().collect(),
     }
 }
 
@@ -466,6 +471,17 @@ fn medians(runs: Vec<Row>) -> Row {
         relmse: column(|r| r.relmse),
         efficiency: column(|r| r.efficiency),
         efficiency_relmse: column(|r| r.efficiency_relmse),
+        details: runs[0]
+            .details
+            .keys()
+            .map(|&k| {
+                let mut v: Vec<f64> = runs
+                    .iter()
+                    .filter_map(|r| r.details.get(k).copied())
+                    .collect();
+                (k, median(&mut v))
+            })
+            .collect(),
     }
 }
 
@@ -490,6 +506,14 @@ pub fn table_md(rows: &[Row]) -> String {
             significant(r.efficiency_relmse),
             r.efficiency / first
         );
+    }
+    for r in rows.iter().filter(|r| !r.details.is_empty()) {
+        let details: Vec<String> = r
+            .details
+            .iter()
+            .map(|(k, v)| format!("{k} {}", significant(*v)))
+            .collect();
+        let _ = write!(s, "\n{}: {}\n", r.variant, details.join(", "));
     }
     s
 }

@@ -94,7 +94,7 @@ pub const STAGES: &[Entry] = &[
     },
     Entry {
         stage: path_guiding::STAGE,
-        figures: None,
+        figures: Some(figures::path_guiding::run),
         tour: &[
             shot("cornell", "", 64),
             shot("two-rooms", "", 64),

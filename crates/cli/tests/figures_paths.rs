@@ -82,3 +82,37 @@ fn iterative_pt_figures_are_written() {
         assert!(table.contains(needle), "table.md lacks {needle}:\n{table}");
     }
 }
+
+#[test]
+fn path_guiding_figures_are_written() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = figures("path-guiding", tmp.path());
+    let mut names = Vec::new();
+    for scene in ["two-rooms", "cornell-ceiling", "cornell"] {
+        for what in [
+            "baseline",
+            "guided",
+            "guided-learned",
+            "relmse",
+            "iterations",
+            "leaves",
+            "dtree-0",
+            "dtree-1",
+            "dtree-2",
+        ] {
+            names.push(format!("{scene}-{what}.png"));
+        }
+    }
+    assert_files(&dir, &names);
+    let table = std::fs::read_to_string(dir.join("table.md")).unwrap();
+    for needle in [
+        "| path-guiding |",
+        "| russian-roulette |",
+        "guiding_nodes",
+        "guiding_memory_mb",
+        "guiding_training_share",
+        "relMSE x spp",
+    ] {
+        assert!(table.contains(needle), "table.md lacks {needle}:\n{table}");
+    }
+}

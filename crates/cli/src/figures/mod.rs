@@ -3,6 +3,7 @@
 pub mod iterative_pt;
 pub mod mc_estimator;
 pub mod measure;
+pub mod path_guiding;
 pub mod recursive_pt;
 pub mod russian_roulette;
 pub mod whitted;
