@@ -40,7 +40,7 @@ pub const BUILTINS: &[Builtin] = &[
     },
     Builtin {
         name: "cornell-ceiling",
-        summary: "cornell with its light turned to face the ceiling: light sampling lights only the ceiling, the room is lit by the bright patch around the lamp",
+        summary: "cornell with its light turned to face the ceiling, 20 cm below it: light samples from the room see the lamp's black back, the room is lit by the bright patch of ceiling above it",
         params: &[],
         build: |_| cornell_ceiling(),
     },
@@ -258,12 +258,15 @@ pub fn cornell_spheres() -> Scene {
     b.build()
 }
 
-/// `cornell` with its light turned over to face the ceiling, 1 cm below it: light samples
-/// reach only the ceiling above the lamp (from below, the lamp's back is black), and the
-/// room is lit by the bright patch of ceiling around the lamp, which only a path that
-/// bounces there finds. A hard scene for light sampling (path guiding's lecture).
+/// `cornell` with its light turned over to face the ceiling and lowered to 20 cm below it:
+/// light samples from the room see only the lamp's black back (only the ceiling and the top
+/// of the walls see its front), and the room is lit by the bright patch of ceiling above the
+/// lamp, which only a path that bounces there finds. (Left 1 cm below the ceiling, as in
+/// `cornell`, the lamp would hide that patch and let light out only through the 1 cm gap:
+/// a scene of fireflies for any path tracer.) A hard scene for light sampling (path
+/// guiding's lecture).
 pub fn cornell_ceiling() -> Scene {
-    let lamp = rect([-0.23, 0.99, -0.18], [0.0, 0.0, 0.38], [0.46, 0.0, 0.0]);
+    let lamp = rect([-0.23, 0.8, -0.18], [0.0, 0.0, 0.38], [0.46, 0.0, 0.0]);
     let (mut b, white) = cornell_shell_with("cornell-ceiling", lamp);
     cornell_boxes(&mut b, white);
     b.build()

@@ -3,7 +3,7 @@
 use crate::guide::{Fraction, SpatialFilter};
 use crate::learn::MIN_FRACTION;
 use crate::sdtree::Growth;
-use crate::technique::{PathGuiding, Training};
+use crate::technique::{Combine, PathGuiding, Training};
 use russian_roulette::iterative_pt::pt_core::Scene;
 use russian_roulette::iterative_pt::pt_core::light::LightSelect;
 use russian_roulette::iterative_pt::pt_core::light_sampler::LightSampler;
@@ -35,6 +35,14 @@ pub const SPATIAL_FILTER: Param = Param {
     kind: Kind::Choice(&["none", "stochastic"]),
     default: "none",
     help: "records go to the vertex's leaf, or to the leaf of the vertex jittered within a box of its leaf's size (stochastic)",
+};
+
+/// `--iterations`: which iterations make the image.
+pub const ITERATIONS: Param = Param {
+    name: "iterations",
+    kind: Kind::Choice(&["last", "all"]),
+    default: "last",
+    help: "the image is the last iteration's samples alone (the paper), or every iteration's, training included, averaged with equal weight (both unbiased)",
 };
 
 /// `--pass-spp`: samples per pixel of one training pass.
@@ -94,6 +102,7 @@ pub const STAGE: Stage = Stage {
         RR_MIN_DEPTH,
         BSDF_FRACTION,
         SPATIAL_FILTER,
+        ITERATIONS,
         PASS_SPP,
         SPATIAL_THRESHOLD,
         GUIDING_MEMORY,
@@ -102,6 +111,7 @@ pub const STAGE: Stage = Stage {
         "",
         "--sampling bsdf",
         "--bsdf-fraction learn --spatial-filter stochastic --pass-spp 1",
+        "--iterations all",
     ],
     build,
 };
@@ -135,6 +145,10 @@ pub fn path_guiding(params: &Params, scene: &Scene) -> Result<PathGuiding, Stage
             },
             fraction,
             filter,
+            combine: match params.text(ITERATIONS.name) {
+                "all" => Combine::All,
+                _ => Combine::Last,
+            },
         },
     })
 }

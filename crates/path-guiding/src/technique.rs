@@ -32,6 +32,23 @@ pub struct Training {
     pub fraction: Fraction,
     /// Where records go.
     pub filter: SpatialFilter,
+    /// Which iterations' samples make the image.
+    pub combine: Combine,
+}
+
+/// Which iterations' samples make the image. Every iteration's estimator is unbiased
+/// (each samples from a distribution fixed before it starts, mixed with the BSDF), so
+/// either choice is unbiased; they differ in variance.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Combine {
+    /// The last iteration's alone (the 2017 paper): earlier iterations sampled from worse
+    /// distributions, and the last one has at least half the budget.
+    Last,
+    /// Every sample of every iteration, averaged with equal weight: the training's samples
+    /// are not thrown away. The optimal weighting when guiding changes the variance per
+    /// sample little (where it is not needed); where the first iterations are much noisier
+    /// than the last, they add more noise than their samples take off.
+    All,
 }
 
 /// Path guiding (Müller, Gross and Novák 2017) on stage 5's path loop with roulette.
@@ -55,8 +72,8 @@ pub struct Training {
 /// budget, an iteration that would leave less than twice its own length takes all that
 /// remains (as in the paper); with a time limit, training stops once it would pass half the
 /// time (training counts in the time), and the last iteration renders until the limit. The
-/// image is the last iteration's alone: earlier iterations sampled from worse
-/// distributions, and the last one has at least half the samples.
+/// image is the last iteration's alone, or every iteration's samples averaged
+/// ([`Combine`], `--iterations last|all`).
 #[derive(Clone, Debug)]
 pub struct PathGuiding {
     /// Longest path kept, in bounces.
@@ -79,7 +96,7 @@ pub struct Iteration<'a> {
     pub spp: u32,
     /// Seconds on the render's clock since the render began, when it ended.
     pub seconds: f64,
-    /// Its image.
+    /// Its image (with [`Combine::All`], that of every iteration so far).
     pub film: &'a Film,
     /// The tree it sampled from (its sampling trees) and recorded into (its building trees).
     pub tree: &'a SdTree,
@@ -121,7 +138,7 @@ impl PathGuiding {
         let pass_spp = t.pass_spp.max(1);
         let mut tree = SdTree::new(scene.bounds());
         let mut stats = RenderStats::default();
-        let mut film;
+        let mut film = Film::new(settings.width, settings.height);
         let (mut done, mut k) = (0u32, 0u32);
         let (mut training_seconds, mut last_length) = (0.0f64, 0.0f64);
         let (mut peak_memory, mut peak_nodes, mut records) = (0usize, 0usize, 0u64);
@@ -144,7 +161,9 @@ impl PathGuiding {
                 peak_memory = peak_memory.max(tree.memory());
                 peak_nodes = peak_nodes.max(tree.node_count());
             }
-            film = Film::new(settings.width, settings.height);
+            if t.combine == Combine::Last {
+                film = Film::new(settings.width, settings.height);
+            }
             let start = watch.seconds();
             let mut target = if last { remaining } else { planned };
             let mut rendered = 0u32;
@@ -298,8 +317,12 @@ impl Technique for PathGuiding {
             SpatialFilter::None => "",
             SpatialFilter::Stochastic => "-filtered",
         };
+        let combine = match self.training.combine {
+            Combine::Last => "",
+            Combine::All => "-all",
+        };
         format!(
-            "path-{}-d{}{}{}{filter}",
+            "path-{}-d{}{}{}{filter}{combine}",
             self.sampling.name(),
             depth_name(self.max_depth),
             self.roulette.name(),

@@ -40,10 +40,10 @@ fn detail(r: &Render, name: &str) -> f64 {
 }
 
 /// The variants the tests render: the paper's guide, and the learned fraction with the
-/// stochastic filter at one sample per pass.
+/// stochastic filter at one sample per pass, its image made of every iteration.
 const VARIANTS: [&str; 2] = [
     "--spatial-threshold 500",
-    "--spatial-threshold 500 --bsdf-fraction learn --spatial-filter stochastic --pass-spp 1",
+    "--spatial-threshold 500 --bsdf-fraction learn --spatial-filter stochastic --pass-spp 1 --iterations all",
 ];
 
 /// Closed forms after training: `furnace` (a diffuse sphere of albedo 0.8 under a constant
