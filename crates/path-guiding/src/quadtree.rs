@@ -221,10 +221,10 @@ impl QuadTree {
     pub fn cell(&self, p: Vec2) -> (u32, usize) {
         let (mut k, mut p) = (0u32, p);
         loop {
-            let (i, inner) = quadrant(p);
-            match self.nodes[k as usize].children[i] {
-                0 => return (k, i),
-                c => (k, p) = (c, inner),
+            let (quad, rest) = quadrant(p);
+            match self.nodes[k as usize].children[quad] {
+                0 => return (k, quad),
+                child => (k, p) = (child, rest),
             }
         }
     }
@@ -244,7 +244,7 @@ impl QuadTree {
     pub fn refined(&self, rho: f32, max_depth: u32) -> QuadTree {
         let total = self.total();
         let mut nodes = vec![QuadNode::default()];
-        if total.is_nan() || total <= 0.0 {
+        if !self.can_sample() {
             return QuadTree { nodes };
         }
         // (new node, shares of its four quadrants, the old node they came from, its depth)
@@ -307,20 +307,16 @@ impl QuadTree {
         let mut cells = Vec::new();
         let mut stack = vec![(0u32, Vec2::ZERO, 1.0f32)];
         while let Some((k, origin, size)) = stack.pop() {
-            let node = &self.nodes[k as usize];
+            let QuadNode { sums, children } = self.nodes[k as usize];
             let half = 0.5 * size;
-            for i in 0..4 {
+            for (i, (&s, &child)) in sums.iter().zip(&children).enumerate() {
                 let o = origin + half * corner(i);
-                match node.children[i] {
-                    0 => {
-                        let density = if total > 0.0 {
-                            node.sums[i] / total / (half * half)
-                        } else {
-                            0.0
-                        };
-                        cells.push((o, half, density));
-                    }
-                    c => stack.push((c, o, half)),
+                if child != 0 {
+                    stack.push((child, o, half));
+                } else if total > 0.0 {
+                    cells.push((o, half, s / total / (half * half)));
+                } else {
+                    cells.push((o, half, 0.0));
                 }
             }
         }
