@@ -10,13 +10,16 @@ pub mod bench;
 pub mod compare;
 pub mod error;
 pub mod figures;
+pub mod merge;
 pub mod options;
+pub mod part;
 pub mod plot;
 pub mod reference;
 pub mod render_cmd;
 pub mod report;
 pub mod scenes;
 pub mod stages;
+pub mod tev;
 pub mod tour;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
@@ -50,6 +53,9 @@ enum Command {
     /// Measure stages and options side by side against one reference: seconds, MSE, relMSE,
     /// efficiency 1 / (MSE x seconds), at equal spp or equal time.
     Bench(bench::BenchArgs),
+    /// Combine the parts of a render split over machines (`pt render --sample-range`) into
+    /// the image of the full render.
+    Merge(merge::MergeArgs),
     /// Re-create one lecture's figures and tables into OUT/STAGE/ (images, a log-log plot
     /// of error against samples, table.md).
     Figures(figures::FiguresArgs),
@@ -94,6 +100,7 @@ pub fn main() -> ExitCode {
             reference::run(&args, &options::given_stage_options(sub))
         }
         Command::Bench(args) => bench::run(&args),
+        Command::Merge(args) => merge::run(&args),
         Command::Figures(args) => figures::run(&args),
         Command::Tour(args) => tour::run(&args),
     };

@@ -86,6 +86,14 @@ impl std::fmt::Write for Fnv {
     }
 }
 
+/// A stable hash of `scene`'s content (every primitive, material, light and the camera),
+/// in hex: equal for equal scenes on any machine.
+pub fn scene_hash(scene: &Scene) -> String {
+    let mut h = Fnv(0xcbf2_9ce4_8422_2325);
+    let _ = write!(h, "{scene:?}");
+    format!("{:016x}", h.0)
+}
+
 /// The cache key of a reference: the scene's content, the settings and the stage's
 /// resolved parameters.
 fn key(scene: &Scene, settings: &RenderSettings, stage: &str, params: &str) -> String {

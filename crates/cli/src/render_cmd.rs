@@ -1,12 +1,14 @@
 //! `pt render`: one image with one stage.
 
 use crate::error::{CliError, usage};
+use crate::part;
 use crate::report::{Stats, advance, progress_bar};
 use crate::scenes;
 use crate::stages;
+use crate::tev;
 use clap::Args;
 use pt_core::image_io::{Format, RgbImage, write_atomically};
-use pt_core::render::{Clock, RenderSettings};
+use pt_core::render::{Clock, RenderSettings, TileView};
 use std::path::PathBuf;
 
 /// Options of `pt render` that every stage shares; each stage's own options (`--sampling`,
@@ -56,6 +58,17 @@ pub struct RenderArgs {
     /// CPU time per worker thread (fair on a machine other programs load).
     #[arg(long, value_enum, default_value_t = ClockArg::Wall)]
     pub clock: ClockArg,
+    /// Render only the samples A..B-1 of every pixel, with the random streams of the full
+    /// render of --spp samples, into an EXR part for `pt merge` (default
+    /// out/<scene>-<stage>-samples-A-B.exr).
+    #[arg(long, value_name = "A..B", value_parser = crate::part::parse_range)]
+    pub sample_range: Option<(u32, u32)>,
+    /// Stream the image to a running tev viewer as tiles finish, with the variance of each
+    /// pixel as a second layer (address default: 127.0.0.1:14158). Without a tev listening
+    /// the render goes on, after a warning.
+    #[arg(long, value_name = "HOST:PORT", num_args = 0..=1,
+          default_missing_value = tev::DEFAULT_ADDRESS)]
+    pub tev: Option<String>,
 }
 
 /// `--clock` on the command line.
@@ -96,6 +109,7 @@ pub fn run(args: &RenderArgs, given: &[(String, String)]) -> Result<(), CliError
         threads: args.threads,
         time_limit: args.time,
         clock: args.clock.into(),
+        sample_range: args.sample_range,
     };
     if settings.width == 0 || settings.height == 0 || settings.spp == 0 {
         return Err(usage("--width, --height and --spp must be at least 1"));
@@ -105,25 +119,61 @@ pub fn run(args: &RenderArgs, given: &[(String, String)]) -> Result<(), CliError
             "--time {t}: must be a positive number of seconds"
         )));
     }
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("out/{}-{}.png", scene.name, stage.name)));
-    Format::from_path(&out).map_err(|e| usage(e.to_string()))?;
+    let out = args.out.clone().unwrap_or_else(|| {
+        PathBuf::from(match args.sample_range {
+            Some((a, b)) => format!("out/{}-{}-samples-{a}-{b}.exr", scene.name, stage.name),
+            None => format!("out/{}-{}.png", scene.name, stage.name),
+        })
+    });
+    let format = Format::from_path(&out).map_err(|e| usage(e.to_string()))?;
+    if let Some((a, b)) = args.sample_range {
+        part::check_render_range((a, b), &settings, format)?;
+    }
 
+    if let Some(address) = &args.tev {
+        tev::check_address(address)?;
+    }
+
+    let preview = args.tev.as_deref().map(|address| {
+        let name = out.display().to_string();
+        tev::Preview::connect(address, &name, settings.width, settings.height)
+    });
+    let on_tile = |tile: &TileView<'_>| {
+        if let Some(p) = &preview {
+            p.send(tev::Block::of_tile(tile));
+        }
+    };
     let bar = progress_bar(&format!("{} {}", stage.name, scene.name));
-    let rendered = stages::render(stage.name, given, &scene, &settings, &|f| advance(&bar, f))?;
+    let rendered = stages::render_observed(
+        stage.name,
+        given,
+        &scene,
+        &settings,
+        &|f| advance(&bar, f),
+        &on_tile,
+    )?;
     bar.finish_and_clear();
+    if let Some(p) = preview {
+        p.finish(&rendered.render.film);
+    }
 
     if let Some(dir) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir)?;
     }
-    let image = RgbImage {
-        width: settings.width,
-        height: settings.height,
-        data: rendered.render.film.to_rgb(),
-    };
-    image.write(&out, args.exposure)?;
+    if let Some(range) = args.sample_range {
+        part::Part {
+            header: part::Header::new(&scene, stage.name, &rendered.params, &settings, range),
+            film: rendered.render.film.clone(),
+        }
+        .write(&out)?;
+    } else {
+        let image = RgbImage {
+            width: settings.width,
+            height: settings.height,
+            data: rendered.render.film.to_rgb(),
+        };
+        image.write(&out, args.exposure)?;
+    }
     let stats = Stats::new(
         stage.name,
         &rendered.name,

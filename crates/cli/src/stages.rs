@@ -7,7 +7,7 @@
 use crate::error::{CliError, usage};
 use crate::figures::{self, MakeFigures};
 use pt_core::params::{self, Params, Style, split_flags};
-use pt_core::render::{Progress, Render, RenderSettings};
+use pt_core::render::{Progress, Render, RenderSettings, TileObserver};
 use pt_core::{Scene, Stage};
 
 /// A stage, what makes its lecture's figures, and its pictures in the tour.
@@ -144,12 +144,29 @@ pub fn render(
     settings: &RenderSettings,
     progress: &Progress<'_>,
 ) -> Result<Rendered, CliError> {
+    render_observed(stage, given, scene, settings, progress, &|_| {})
+}
+
+/// [`render`], showing the tiles as they finish to `on_tile` (a live view).
+pub fn render_observed(
+    stage: &str,
+    given: &[(String, String)],
+    scene: &Scene,
+    settings: &RenderSettings,
+    progress: &Progress<'_>,
+    on_tile: &TileObserver<'_>,
+) -> Result<Rendered, CliError> {
     let entry = find(stage)?;
     let (mut technique, params) = entry
         .stage
         .technique(given, scene)
         .map_err(|e| usage(e.to_string()))?;
-    let render = technique.render(scene, settings, progress);
+    if settings.sample_range.is_some() && !technique.renders_sample_ranges() {
+        return Err(usage(format!(
+            "stage '{stage}' cannot render a --sample-range: its samples learn from earlier ones"
+        )));
+    }
+    let render = technique.render_observed(scene, settings, progress, on_tile);
     Ok(Rendered {
         render,
         name: technique.name(),

@@ -24,6 +24,37 @@ impl Estimate {
         self.m2 += delta * (x - self.mean);
     }
 
+    /// An estimate from its state: `count` samples with mean `mean` and sum of squared
+    /// deviations `m2` (as [`Estimate::m2`] returns it), e.g. read back from a file.
+    pub fn from_state(count: u64, mean: f64, m2: f64) -> Self {
+        Estimate { count, mean, m2 }
+    }
+
+    /// The sum of squared deviations from the mean (Welford's `M2`).
+    pub fn m2(&self) -> f64 {
+        self.m2
+    }
+
+    /// The estimate over the samples of `self` and `other` together (the parallel
+    /// combination of Chan, Golub and LeVeque). Exact where one side is empty; otherwise
+    /// within a few rounding errors of adding `other`'s samples one by one.
+    pub fn merge(&self, other: &Estimate) -> Estimate {
+        if other.count == 0 {
+            return *self;
+        }
+        if self.count == 0 {
+            return *other;
+        }
+        let count = self.count + other.count;
+        let (na, nb, n) = (self.count as f64, other.count as f64, count as f64);
+        let delta = other.mean - self.mean;
+        Estimate {
+            count,
+            mean: self.mean + delta * (nb / n),
+            m2: self.m2 + other.m2 + delta * delta * (na * nb / n),
+        }
+    }
+
     /// The estimate of `f(X)` over `n` samples `X` from `sample`.
     pub fn from_samples(n: u64, mut sample: impl FnMut() -> f64) -> Self {
         let mut e = Estimate::default();
@@ -81,5 +112,27 @@ mod tests {
         assert!((e.mean - mean).abs() < 1e-12);
         assert!((e.variance() - var).abs() < 1e-9);
         assert!((e.standard_error() - (var / 5.0).sqrt()).abs() < 1e-9);
+    }
+
+    /// Merging the estimates of two halves gives the estimate of the whole, and an empty
+    /// side changes nothing.
+    #[test]
+    fn merged_halves_equal_the_whole() {
+        let xs: Vec<f64> = (0..37).map(|i| ((i * 7919) % 101) as f64 * 0.37).collect();
+        let whole = Estimate::from_samples(37, {
+            let mut it = xs.iter();
+            move || *it.next().unwrap()
+        });
+        let (a, b) = xs.split_at(12);
+        let part = |v: &[f64]| {
+            let mut it = v.iter().copied();
+            Estimate::from_samples(v.len() as u64, move || it.next().unwrap())
+        };
+        let merged = part(a).merge(&part(b));
+        assert_eq!(merged.count, whole.count);
+        assert!((merged.mean - whole.mean).abs() <= 4.0 * f64::EPSILON * whole.mean);
+        assert!((merged.m2 - whole.m2).abs() <= 1e-12 * whole.m2);
+        assert_eq!(whole.merge(&Estimate::default()), whole);
+        assert_eq!(Estimate::default().merge(&whole), whole);
     }
 }

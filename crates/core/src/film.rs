@@ -20,6 +20,13 @@ impl PixelStats {
         }
     }
 
+    /// The statistics of the samples of `self` and `other` together ([`Estimate::merge`]).
+    pub fn merge(&self, other: &PixelStats) -> PixelStats {
+        PixelStats {
+            channels: [0, 1, 2].map(|c| self.channels[c].merge(&other.channels[c])),
+        }
+    }
+
     /// Number of samples.
     pub fn count(&self) -> u64 {
         self.channels[0].count

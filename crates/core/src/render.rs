@@ -29,6 +29,24 @@ pub const TILE: u32 = 16;
 /// Reports progress as the fraction of the work done, in `[0, 1]`.
 pub type Progress<'a> = dyn Fn(f64) + Sync + 'a;
 
+/// The pixels of one tile just finished by a pass, for a live view.
+#[derive(Clone, Copy, Debug)]
+pub struct TileView<'a> {
+    /// Left column.
+    pub x0: u32,
+    /// Top row.
+    pub y0: u32,
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// The tile's pixels with every sample so far, row-major.
+    pub pixels: &'a [PixelStats],
+}
+
+/// Sees each tile as it finishes (called from the worker threads).
+pub type TileObserver<'a> = dyn Fn(&TileView<'_>) + Sync + 'a;
+
 /// What to render.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RenderSettings {
@@ -47,6 +65,10 @@ pub struct RenderSettings {
     pub time_limit: Option<f64>,
     /// The clock of `time_limit` and of [`RenderStats::seconds`].
     pub clock: Clock,
+    /// Render only the sample indices `start..end` of `0..spp` in every pixel (one part of
+    /// a render split over machines, with the random streams of the full render); `None`
+    /// renders all `spp`.
+    pub sample_range: Option<(u32, u32)>,
 }
 
 /// How the seconds of a render are counted.
@@ -122,6 +144,7 @@ impl RenderSettings {
             threads: 0,
             time_limit: None,
             clock: Clock::Wall,
+            sample_range: None,
         }
     }
 }
@@ -234,6 +257,26 @@ impl Renderer {
         N: Fn() -> S + Sync,
         L: Fn(&mut S, &Ray, &mut Sampler) -> Rgb + Sync,
     {
+        self.pass_observed(film, samples, new_tile, li, &|_| tile_done())
+    }
+
+    /// [`Renderer::pass`], showing each finished tile's pixels to `tile_done`.
+    ///
+    /// # Panics
+    /// If `film` does not have the renderer's resolution.
+    pub fn pass_observed<S, N, L>(
+        &self,
+        film: &mut Film,
+        samples: Range<u32>,
+        new_tile: N,
+        li: L,
+        tile_done: &TileObserver<'_>,
+    ) -> (Vec<S>, PassStats)
+    where
+        S: Send,
+        N: Fn() -> S + Sync,
+        L: Fn(&mut S, &Ray, &mut Sampler) -> Rgb + Sync,
+    {
         let s = &self.settings;
         assert_eq!((film.width, film.height), (s.width, s.height), "film size");
         let film_ref = &*film;
@@ -266,7 +309,13 @@ impl Renderer {
                         }
                     }
                     let rays = stats::take_thread_counts();
-                    tile_done();
+                    tile_done(&TileView {
+                        x0,
+                        y0,
+                        width: w,
+                        height: h,
+                        pixels: &pixels,
+                    });
                     TileResult {
                         x0,
                         y0,
@@ -317,39 +366,52 @@ pub fn render<I: Integrator + ?Sized>(
     settings: &RenderSettings,
     progress: &Progress<'_>,
 ) -> Render {
+    render_observed(scene, integrator, settings, progress, &|_| {})
+}
+
+/// [`render`], showing each finished tile of every pass to `on_tile` (a live view).
+pub fn render_observed<I: Integrator + ?Sized>(
+    scene: &Scene,
+    integrator: &I,
+    settings: &RenderSettings,
+    progress: &Progress<'_>,
+    on_tile: &TileObserver<'_>,
+) -> Render {
     let watch = Stopwatch::start(settings.clock, settings.threads);
     let renderer = Renderer::new(scene, settings);
     let mut film = Film::new(settings.width, settings.height);
     let mut stats = RenderStats::default();
     let tiles_done = AtomicUsize::new(0);
-    let mut done = 0u32;
-    while done < settings.spp {
+    let (first, end) = settings.sample_range.unwrap_or((0, settings.spp));
+    let mut done = first;
+    while done < end {
         let n = match settings.time_limit {
-            None => settings.spp,
+            None => end,
             Some(limit) => {
                 let elapsed = watch.seconds();
-                if done > 0 {
-                    let per_sample = elapsed / f64::from(done);
+                if done > first {
+                    let per_sample = elapsed / f64::from(done - first);
                     let affordable = ((limit - elapsed) / per_sample).floor();
                     if affordable < 1.0 {
                         break;
                     }
-                    (affordable as u32).min(done)
+                    (affordable as u32).min(done - first)
                 } else {
                     1
                 }
             }
         }
-        .min(settings.spp - done);
+        .min(end - done);
         let tile_count = renderer.tile_count();
-        let tile_done = || {
+        let tile_done = |tile: &TileView<'_>| {
             let t = tiles_done.fetch_add(1, Ordering::Relaxed) + 1;
             progress(match settings.time_limit {
                 None => t as f64 / tile_count as f64,
                 Some(limit) => (watch.seconds() / limit).min(1.0),
             });
+            on_tile(tile);
         };
-        let (_, pass) = renderer.pass(
+        let (_, pass) = renderer.pass_observed(
             &mut film,
             done..done + n,
             || (),
@@ -360,8 +422,8 @@ pub fn render<I: Integrator + ?Sized>(
         stats.nonfinite_samples += pass.nonfinite_samples;
         done += n;
     }
-    stats.spp = done;
-    stats.samples = u64::from(settings.width) * u64::from(settings.height) * u64::from(done);
+    stats.spp = done - first;
+    stats.samples = u64::from(settings.width) * u64::from(settings.height) * u64::from(stats.spp);
     (stats.seconds, stats.wall_seconds, stats.cpu_seconds) = watch.read();
     Render { film, stats }
 }
@@ -393,6 +455,39 @@ mod tests {
         }
         assert_eq!(film, whole.film);
         assert_eq!(whole.stats.spp, 8);
+    }
+
+    /// Parts rendered with sample ranges hold exactly the samples of the full render: their
+    /// merge has the full render's counts and, within rounding, its statistics.
+    #[test]
+    fn sample_ranges_are_parts_of_the_full_render() {
+        let scene = builtin::load("cornell").expect("built-in");
+        let settings = RenderSettings::new(12, 10, 7);
+        let integrator = DebugIntegrator { aov: Aov::Distance };
+        let whole = render(&scene, &integrator, &settings, &|_| {});
+        let part = |a, b| {
+            let s = RenderSettings {
+                sample_range: Some((a, b)),
+                ..settings
+            };
+            render(&scene, &integrator, &s, &|_| {})
+        };
+        let (a, b) = (part(0, 3), part(3, 7));
+        assert_eq!((a.stats.spp, b.stats.spp), (3, 4));
+        for ((w, a), b) in whole
+            .film
+            .pixels
+            .iter()
+            .zip(&a.film.pixels)
+            .zip(&b.film.pixels)
+        {
+            let m = a.merge(b);
+            assert_eq!(m.count(), w.count());
+            for (x, y) in m.mean().iter().zip(w.mean()) {
+                assert!((x - y).abs() <= 1e-12 * y.abs(), "{x} vs {y}");
+            }
+        }
+        assert_eq!(part(0, 7).film, whole.film);
     }
 
     /// A time limit stops a render early, after at least one sample per pixel.

@@ -10,7 +10,7 @@
 
 use crate::integrator::Integrator;
 use crate::params::{Param, ParamError, Params, Style};
-use crate::render::{self, Progress, Render, RenderSettings};
+use crate::render::{self, Progress, Render, RenderSettings, TileObserver};
 use crate::scene::Scene;
 
 /// A way to render a whole image.
@@ -28,6 +28,26 @@ pub trait Technique {
         settings: &RenderSettings,
         progress: &Progress<'_>,
     ) -> Render;
+
+    /// [`Technique::render`], showing finished tiles to `on_tile` for a live view. By
+    /// default no tile is shown (the caller shows the finished image).
+    fn render_observed(
+        &mut self,
+        scene: &Scene,
+        settings: &RenderSettings,
+        progress: &Progress<'_>,
+        on_tile: &TileObserver<'_>,
+    ) -> Render {
+        let _ = on_tile;
+        self.render(scene, settings, progress)
+    }
+
+    /// Whether [`Technique::render`] honours [`RenderSettings::sample_range`], so that parts
+    /// of a render can be rendered apart and merged. Techniques that learn from earlier
+    /// samples cannot.
+    fn renders_sample_ranges(&self) -> bool {
+        false
+    }
 }
 
 /// A per-sample estimator rendered by the tile renderer ([`render::render`]).
@@ -46,6 +66,20 @@ impl<I: Integrator> Technique for PerSample<I> {
         progress: &Progress<'_>,
     ) -> Render {
         render::render(scene, &self.0, settings, progress)
+    }
+
+    fn render_observed(
+        &mut self,
+        scene: &Scene,
+        settings: &RenderSettings,
+        progress: &Progress<'_>,
+        on_tile: &TileObserver<'_>,
+    ) -> Render {
+        render::render_observed(scene, &self.0, settings, progress, on_tile)
+    }
+
+    fn renders_sample_ranges(&self) -> bool {
+        true
     }
 }
 
