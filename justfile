@@ -45,6 +45,24 @@ exercise-glossy:
     mkdir -p out/exercises
     for s in bsdf light-solid-angle mis; do cargo run --release -q -- render --stage mc-estimator --scene glossy-lights --spp 16 --strategy $s --out out/exercises/glossy-lights-$s.png || exit 1; done
 
+# The lectures as a book in out/book/ (mdBook; installed if missing): chapters lectures/*.md as SUMMARY.md lists them, with the figures `just figures STAGE` wrote into out/STAGE/.  (cargo install mdbook --locked; mdbook build)
+book:
+    #!/usr/bin/env bash
+    set -euo pipefail
+    command -v mdbook > /dev/null || cargo install mdbook --locked
+    shopt -s nullglob
+    rm -rf target/book-src
+    mkdir -p target/book-src/figures
+    cp lectures/*.md target/book-src/
+    sed -i 's#](\.\./out/#](figures/#g' target/book-src/*.md
+    for d in out/*/; do
+        case "$d" in out/book/) continue ;; esac
+        mkdir -p "target/book-src/figures/$(basename "$d")"
+        find "$d" -maxdepth 1 -name '*.png' -exec cp {} "target/book-src/figures/$(basename "$d")/" \;
+    done
+    mdbook build
+    echo "the book: out/book/index.html"
+
 # The whole test suite, as CI runs it.  (cargo test --workspace)
 test:
     cargo test --workspace

@@ -49,3 +49,34 @@ fn every_include_block_equals_its_anchor() {
     );
     assert!(checked > 0, "no include was checked");
 }
+
+/// The book (`just book`, mdBook) lists every lecture in its table of contents, in lecture
+/// order, and links nothing that is not a lecture; MathJax is on.
+#[test]
+fn the_book_lists_every_lecture() {
+    let root = student::workspace_root();
+    let summary = std::fs::read_to_string(root.join("lectures/SUMMARY.md"))
+        .expect("lectures/SUMMARY.md is the book's table of contents");
+    let linked: Vec<&str> = summary
+        .split("](")
+        .skip(1)
+        .filter_map(|rest| rest.split_once(')').map(|(target, _)| target))
+        .collect();
+    let mut lectures: Vec<String> = student::tree_files(&root)
+        .expect("the workspace can be listed")
+        .iter()
+        .filter(|p| student::is_lecture(p) && !p.ends_with("SUMMARY.md"))
+        .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+        .collect();
+    lectures.sort();
+    assert_eq!(
+        linked, lectures,
+        "lectures/SUMMARY.md against lectures/*.md"
+    );
+    let book = std::fs::read_to_string(root.join("book.toml")).expect("book.toml");
+    assert!(book.contains("mathjax-support = true"), "MathJax is on");
+    assert!(
+        book.contains("build-dir = \"out/book\""),
+        "the book goes to out/book"
+    );
+}
