@@ -2,6 +2,8 @@
 
 use crate::bench;
 use crate::error::CliError;
+use crate::merge;
+use crate::part::{Header, Part};
 use crate::report::{Stats, advance, progress_bar};
 use crate::stages::{self, STAGES};
 use clap::Args;
@@ -133,8 +135,9 @@ pub fn run(args: &TourArgs) -> Result<(), CliError> {
         "\nThe path tracers on cornell at equal time:\n{}",
         bench::table_md(&bench)
     );
+    let split = split_render(args)?;
     let index = args.out_dir.join("index.html");
-    write_atomically(&index, html(&rows, &bench).as_bytes())?;
+    write_atomically(&index, html(&rows, &bench, &split).as_bytes())?;
     println!("wrote {} images and {}", rows.len(), index.display());
     Ok(())
 }
@@ -167,6 +170,95 @@ fn stages_at_equal_time(args: &TourArgs) -> Result<Vec<bench::Row>, CliError> {
     Ok(bench::measure_variants(&scene, &variants, &reference, &plan)?.rows)
 }
 
+/// The stage, scene and samples of the tour's split render.
+const SPLIT: (&str, &str, u32) = ("russian-roulette", "cornell", 16);
+
+/// One image rendered in two parts (`--sample-range 0..8` and `8..16`) and merged, as
+/// machines of a cluster would: the parts and the merged image into OUT/split/. Returns
+/// the merged PNG's path relative to the output directory.
+fn split_render(args: &TourArgs) -> Result<String, CliError> {
+    let (stage, scene_name, spp) = SPLIT;
+    let scene = crate::scenes::load(scene_name)?;
+    let width = args.max_width.clamp(1, 160);
+    let height =
+        (scene.defaults.height as u64 * width as u64 / scene.defaults.width as u64).max(1) as u32;
+    let dir = args.out_dir.join("split");
+    std::fs::create_dir_all(&dir)?;
+    let mut parts = Vec::new();
+    for range in [(0, spp / 2), (spp / 2, spp)] {
+        let settings = RenderSettings {
+            threads: args.threads,
+            sample_range: Some(range),
+            ..RenderSettings::new(width, height, spp)
+        };
+        let rendered = stages::render(stage, &[], &scene, &settings, &|_| {})?;
+        let part = Part {
+            header: Header::new(&scene, stage, &rendered.params, &settings, range),
+            film: rendered.render.film,
+        };
+        let path = dir.join(format!("{scene_name}-{}-{}.exr", range.0, range.1));
+        part.write(&path)?;
+        parts.push((path.display().to_string(), part));
+    }
+    let merged = merge::merge(parts)?;
+    merged.write(&dir.join(format!("{scene_name}-merged.exr")))?;
+    let file = format!("split/{scene_name}-merged.png");
+    RgbImage {
+        width,
+        height,
+        data: merged.film.to_rgb(),
+    }
+    .write(&args.out_dir.join(&file), 0.0)?;
+    Ok(file)
+}
+
+/// The lecture page of `stage` in the book (`just book` builds it into OUT/book/).
+fn lecture_link(stage: &str) -> Option<String> {
+    let lecture = STAGES
+        .iter()
+        .find(|e| e.stage.name == stage)?
+        .stage
+        .lecture?;
+    let page = lecture.strip_prefix("lectures/")?.strip_suffix(".md")?;
+    Some(format!(
+        "<p>Lecture: <a href=\"book/{page}.html\">{page}</a> (<code>{lecture}</code>)</p>"
+    ))
+}
+
+/// The bench rows' efficiency as an SVG bar chart, bars relative to the best.
+fn efficiency_chart(bench: &[bench::Row]) -> String {
+    let best = bench.iter().map(|r| r.efficiency).fold(0.0f64, f64::max);
+    let (bar_height, label_width, bar_width) = (22, 380, 300);
+    let mut s = format!(
+        "<svg width=\"{}\" height=\"{}\" role=\"img\" aria-label=\"efficiency per variant\">\n",
+        label_width + bar_width + 120,
+        bar_height * bench.len().max(1)
+    );
+    for (i, r) in bench.iter().enumerate() {
+        let y = i * bar_height;
+        let w = if best > 0.0 && r.efficiency.is_finite() {
+            (r.efficiency / best * bar_width as f64).round() as usize
+        } else {
+            0
+        };
+        let _ = writeln!(
+            s,
+            "<text x=\"0\" y=\"{}\" fill=\"#ddd\" font-size=\"12\">{}</text>\
+             <rect x=\"{label_width}\" y=\"{}\" width=\"{w}\" height=\"{}\" fill=\"#6a9fd4\"/>\
+             <text x=\"{}\" y=\"{}\" fill=\"#ddd\" font-size=\"12\">{}</text>",
+            y + 15,
+            r.variant,
+            y + 3,
+            bar_height - 6,
+            label_width + w + 6,
+            y + 15,
+            bench::significant(r.efficiency)
+        );
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
 fn print_table(rows: &[Row]) {
     println!(
         "{:14} {:26} {:15} {:>9} {:>12}  file",
@@ -180,7 +272,7 @@ fn print_table(rows: &[Row]) {
     }
 }
 
-fn html(rows: &[Row], bench: &[bench::Row]) -> String {
+fn html(rows: &[Row], bench: &[bench::Row], split: &str) -> String {
     let mut s = String::from(
         "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>pt tour</title>\n<style>\
          body{font-family:sans-serif;background:#222;color:#ddd;margin:2em}\
@@ -198,11 +290,12 @@ fn html(rows: &[Row], bench: &[bench::Row]) -> String {
                 .find(|e| e.stage.name == r.stage)
                 .map_or("", |e| e.stage.summary);
             let _ = writeln!(s, "<h2>{}</h2><p>{}</p>", r.stage, about);
+            s.push_str(&lecture_link(r.stage).unwrap_or_default());
         }
         let _ = writeln!(
             s,
-            "<figure><img src=\"{}\" alt=\"{} {}\"><figcaption><b>{} / {}</b><br>{}</figcaption></figure>",
-            r.file, r.scene, r.technique, r.scene, r.technique, r.stats
+            "<figure><a href=\"{}\"><img src=\"{}\" alt=\"{} {}\"></a><figcaption><b>{} / {}</b><br>{}</figcaption></figure>",
+            r.file, r.file, r.scene, r.technique, r.scene, r.technique, r.stats
         );
     }
     s.push_str(
@@ -223,6 +316,57 @@ fn html(rows: &[Row], bench: &[bench::Row]) -> String {
             bench::significant(r.efficiency)
         );
     }
-    s.push_str("</table>\n</body></html>\n");
+    s.push_str("</table>\n<h3>Efficiency (higher is better)</h3>\n");
+    s.push_str(&efficiency_chart(bench));
+    let (stage, scene, spp) = SPLIT;
+    let _ = writeln!(
+        s,
+        "<h2>One image over many machines</h2>\n<p>{scene} by {stage} at {spp} spp, rendered \
+         as two parts (<code>pt render --sample-range 0..{h} --out split/{scene}-0-{h}.exr</code>, \
+         <code>--sample-range {h}..{spp}</code>) and merged (<code>pt merge split/{scene}-0-{h}.exr \
+         split/{scene}-{h}-{spp}.exr --out split/{scene}-merged.exr</code>) into the image of one full render: \
+         <a href=\"{split}\"><img src=\"{split}\" alt=\"merged {scene}\"></a></p>",
+        h = spp / 2
+    );
+    s.push_str("</body></html>\n");
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The gallery opens each image at full size, names each stage's lecture, charts the
+    /// bench rows and shows the merged image of the split render.
+    #[test]
+    fn the_gallery_links_images_lectures_and_the_merged_image() {
+        let rows = [Row {
+            stage: "iterative-pt",
+            technique: "pt-mis".into(),
+            scene: "cornell",
+            file: "iterative-pt/cornell-pt-mis.png".into(),
+            stats: "a summary".into(),
+            seconds: 1.0,
+            samples_per_second: 1.0,
+        }];
+        let bench = [bench::Row {
+            variant: "iterative-pt --sampling mis".into(),
+            spp: 4,
+            seconds: 0.5,
+            wall_seconds: 0.5,
+            cpu_seconds: 0.5,
+            samples_per_second: 1.0,
+            rays_per_second: 1.0,
+            mse: 1.0,
+            relmse: 1.0,
+            efficiency: 2.0,
+            efficiency_relmse: 2.0,
+        }];
+        let page = html(&rows, &bench, "split/cornell-merged.png");
+        assert!(page.contains("<a href=\"iterative-pt/cornell-pt-mis.png\"><img"));
+        assert!(page.contains("a summary"));
+        assert!(page.contains("href=\"book/04-iterative-pt.html\""));
+        assert!(page.contains("<svg") && page.contains("width=\"300\""));
+        assert!(page.contains("<a href=\"split/cornell-merged.png\">"));
+    }
 }
