@@ -134,15 +134,19 @@ impl Spot {
 impl Light {
     /// Radiant power (averaged over channels), for light selection proportional to power.
     /// `scene_radius` bounds the scene, for the power an environment delivers into it.
-    pub fn power(&self, area: f32, scene_radius: f32) -> f32 {
+    ///
+    /// In f64: the power of a bright, large light (radiance 1e30 on 1e10 m^2) is not an f32.
+    pub fn power(&self, area: f32, scene_radius: f32) -> f64 {
+        let pi = std::f64::consts::PI;
         match self {
             Light::Area { le, two_sided, .. } => {
-                PI * area * le.average() * if *two_sided { 2.0 } else { 1.0 }
+                pi * area as f64 * le.average() as f64 * if *two_sided { 2.0 } else { 1.0 }
             }
-            Light::Point { intensity, .. } => 4.0 * PI * intensity.average(),
-            Light::Spot(spot) => spot.solid_angle() * spot.intensity.average(),
+            Light::Point { intensity, .. } => 4.0 * pi * intensity.average() as f64,
+            Light::Spot(spot) => spot.solid_angle() as f64 * spot.intensity.average() as f64,
             Light::Environment(env) => {
-                PI * scene_radius * scene_radius * PI * env.average().average()
+                let r = scene_radius as f64;
+                pi * r * r * pi * env.average().average() as f64
             }
         }
     }

@@ -38,7 +38,9 @@ impl LightSampler {
         match select {
             LightSelect::Uniform => LightSampler::Uniform { count },
             LightSelect::Power if count == 0 => LightSampler::Uniform { count },
-            LightSelect::Power => LightSampler::Power(Distribution1D::new(&powers(scene))),
+            LightSelect::Power => {
+                LightSampler::Power(Distribution1D::new(&relative(&powers(scene))))
+            }
         }
     }
 
@@ -46,14 +48,14 @@ impl LightSampler {
     /// an ambient term that stands in for the environment's light (Whitted's). Chooses no
     /// light if nothing else emits.
     pub fn by_power_without_environment(scene: &Scene) -> Self {
-        let mut powers = powers(scene);
+        let mut power = powers(scene);
         if let Some(env) = scene.environment {
-            powers[env] = 0.0;
+            power[env] = 0.0;
         }
-        if powers.iter().all(|&p| p == 0.0) {
+        if power.iter().all(|&p| p == 0.0) {
             LightSampler::Uniform { count: 0 }
         } else {
-            LightSampler::Power(Distribution1D::new(&powers))
+            LightSampler::Power(Distribution1D::new(&relative(&power)))
         }
     }
 
@@ -88,9 +90,9 @@ impl LightSampler {
     }
 }
 
-/// The emitted power of every light of `scene`, for choosing by power (0 where it is not
-/// finite).
-fn powers(scene: &Scene) -> Vec<f32> {
+/// The emitted power of every light of `scene`, for choosing by power. A light whose power
+/// is not finite or not positive gets 0: it cannot be chosen.
+fn powers(scene: &Scene) -> Vec<f64> {
     let radius = scene.radius();
     scene
         .lights
@@ -108,6 +110,16 @@ fn powers(scene: &Scene) -> Vec<f32> {
             }
         })
         .collect()
+}
+
+/// `power` divided by its largest value, so that it fits an f32 whatever the scene's units
+/// (choosing by power needs only the ratios).
+fn relative(power: &[f64]) -> Vec<f32> {
+    let largest = power.iter().copied().fold(0.0f64, f64::max);
+    if largest == 0.0 {
+        return vec![0.0; power.len()];
+    }
+    power.iter().map(|&p| (p / largest) as f32).collect()
 }
 
 #[cfg(test)]

@@ -271,7 +271,14 @@ pub enum TransformError {
 
 /// `shape` mapped by the affine transform `t`, keeping its front side.
 pub fn transform_shape(shape: &Shape, t: &Affine3A) -> Result<Shape, TransformError> {
-    let det = t.matrix3.determinant();
+    // In f64: the determinant of a uniform scale by 1e14 (1e42) or 1e-15 (1e-45) is not a
+    // normal f32, though the transform is fine.
+    let det = glam::DMat3::from_cols(
+        t.matrix3.x_axis.as_dvec3(),
+        t.matrix3.y_axis.as_dvec3(),
+        t.matrix3.z_axis.as_dvec3(),
+    )
+    .determinant();
     if det == 0.0 || !det.is_finite() {
         return Err(TransformError::Singular);
     }

@@ -100,6 +100,27 @@ pub fn square_to_uniform_cone_pdf(w: Vec3, cos_theta_max: f32) -> f32 {
     }
 }
 
+/// A uniform direction in the cone around `+z` of half-angle `theta_max`, given by
+/// `one_minus_cos = 1 - cos(theta_max)` instead of the cosine.
+///
+/// For a narrow cone (`theta_max` below ~2.4e-4, where `1 - cos` is below half an ulp of 1)
+/// the cosine itself rounds to 1 in f32, so [`square_to_uniform_cone`] cannot even be told
+/// the cone's size, and for somewhat wider ones it is quantised; here `1 - z` and
+/// `sin^2 = (1 - z)(1 + z)` are computed without cancellation.
+pub fn square_to_uniform_cone_narrow(u: Vec2, one_minus_cos: f32) -> Vec3 {
+    let h = u.x * one_minus_cos;
+    let z = 1.0 - h;
+    let r = (h * (2.0 - h)).max(0.0).sqrt();
+    let phi = 2.0 * PI * u.y;
+    Vec3::new(r * phi.cos(), r * phi.sin(), z)
+}
+
+/// Density of [`square_to_uniform_cone_narrow`] in solid angle, inside the cone:
+/// `1 / (2 pi (1 - cos_theta_max))`.
+pub fn square_to_uniform_cone_narrow_pdf(one_minus_cos: f32) -> f32 {
+    1.0 / (2.0 * PI * one_minus_cos)
+}
+
 /// Uniform barycentric coordinates `(b1, b2)` on a triangle (`b0 = 1 - b1 - b2`), by folding
 /// the square along its diagonal.
 pub fn square_to_uniform_triangle(u: Vec2) -> Vec2 {
@@ -115,16 +136,17 @@ pub fn square_to_uniform_triangle(u: Vec2) -> Vec2 {
 /// towards a point `p_light` of a light, drawn with density `pdf_area` with respect to area,
 /// where the light's unit normal is `n_light` and `dist_sq = |p - p_light|^2`.
 ///
-/// Returns 0 when the light surface is seen exactly edge-on.
+/// Returns 0 when the light surface is seen exactly edge-on, and whenever the density is not a
+/// finite float: no estimator can divide by it, so no sample with it is used, and 0 is then
+/// the density of the samples that are (MIS gives the other strategy its full weight).
 pub fn area_to_solid_angle(pdf_area: f32, dist_sq: f32, n_light: Vec3, wi: Vec3) -> f32 {
     // EXERCISE: area_to_solid_angle
     // p_w dw = p_A dA with dw = |cos(theta_light)| dA / |p - p_light|^2.
     let cos_light = n_light.dot(wi).abs();
-    if cos_light <= 0.0 {
-        0.0
-    } else {
-        pdf_area * dist_sq / cos_light
-    }
+    let pdf = pdf_area * dist_sq / cos_light;
+    // Edge-on (`x / 0 = inf`), a light whose area underflowed (`1 / area = inf`), a tiny light
+    // seen from far away (overflow), or a light point at distance 0 (`0 * inf = NaN`).
+    if pdf.is_finite() { pdf } else { 0.0 }
     // EXERCISE_END
 }
 // ANCHOR_END: area_to_solid_angle

@@ -429,7 +429,7 @@ fn selection_case(name: &str, select: LightSelect) -> Chi2 {
                     Light::Area { prim, .. } => scene.prims[*prim as usize].shape.area(),
                     _ => 0.0,
                 };
-                l.power(area, scene.radius()) as f64
+                l.power(area, scene.radius())
             })
             .collect();
         let total_power: f64 = power.iter().sum();

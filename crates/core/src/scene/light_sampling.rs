@@ -85,12 +85,7 @@ impl Scene {
                     }
                     _ => (shape.sample_area(u).value, None),
                 };
-                let d = point.p - p;
-                let dist_sq = d.length_squared();
-                if dist_sq == 0.0 {
-                    return None;
-                }
-                let wi = d / dist_sq.sqrt();
+                let (wi, dist_sq) = unit_and_length_squared(point.p - p)?;
                 if !two_sided && point.n.dot(-wi) <= 0.0 {
                     return None;
                 }
@@ -128,14 +123,10 @@ impl Scene {
                 {
                     return pdf;
                 }
-                let d = hit.p - p;
-                let dist_sq = d.length_squared();
-                sampling::area_to_solid_angle(
-                    1.0 / shape.area(),
-                    dist_sq,
-                    hit.ng,
-                    d / dist_sq.sqrt(),
-                )
+                let Some((wi, dist_sq)) = unit_and_length_squared(hit.p - p) else {
+                    return 0.0;
+                };
+                sampling::area_to_solid_angle(1.0 / shape.area(), dist_sq, hit.ng, wi)
             }
         }
     }
@@ -144,4 +135,18 @@ impl Scene {
     pub fn env_pdf(&self, w: Vec3) -> f32 {
         self.environment().map_or(0.0, |e| e.pdf(w))
     }
+}
+
+/// The unit vector along `d` and `|d|^2`, or `None` for `d = 0`. `d` is divided by its
+/// largest component before it is normalised, so that the direction is unit length even
+/// where `|d|^2` is subnormal or overflows (a light of radius 1e-21, or one 1e20 away).
+fn unit_and_length_squared(d: Vec3) -> Option<(Vec3, f32)> {
+    let largest = d.abs().max_element();
+    if !(largest > 0.0 && largest.is_finite()) {
+        return None;
+    }
+    let scaled = d / largest;
+    let length = scaled.length();
+    let dist = length * largest;
+    Some((scaled / length, dist * dist))
 }
