@@ -361,6 +361,7 @@ mod tests {
             relmse: 1.0,
             efficiency: 2.0,
             efficiency_relmse: 2.0,
+            details: Default::default(),
         }];
         let page = html(&rows, &bench, "split/cornell-merged.png");
         assert!(page.contains("<a href=\"iterative-pt/cornell-pt-mis.png\"><img"));
