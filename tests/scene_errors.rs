@@ -315,3 +315,10 @@ fn every_scene_file_loads() {
     }
     assert!(loaded >= 3, "found only {loaded} scene files");
 }
+
+/// A value cut off at the end of the file: the TOML parser gives no reason, so the loader
+/// says what it can, at the place.
+#[test]
+fn value_missing_at_end_of_file() {
+    assert_error_after_prelude("[[shapes]]\ntype = ", 2, 8, "malformed TOML");
+}

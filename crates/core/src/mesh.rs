@@ -6,6 +6,73 @@ use glam::{Affine3A, Mat3, Vec2, Vec3};
 use std::f32::consts::PI;
 use std::path::Path;
 
+/// The most triangles one mesh file may hold: a triangle costs the scene about 150 bytes
+/// (its shape, normals, texture coordinates and BVH share), so this bounds one mesh at about
+/// 5 GB. A file that claims more (a PLY header can claim anything in a few bytes) is refused
+/// before its payload is read.
+pub const MAX_TRIANGLES: u64 = 1 << 25;
+
+/// Refuses a mesh of more than [`MAX_TRIANGLES`] triangles, saying how many it has.
+pub fn check_triangle_count(triangles: u64) -> Result<(), String> {
+    if triangles > MAX_TRIANGLES {
+        Err(format!(
+            "{triangles} triangles; a mesh may have at most {MAX_TRIANGLES}"
+        ))
+    } else {
+        Ok(())
+    }
+}
+
+/// Checks that every index of the faces, lines and points of an OBJ file names an element
+/// it has: from 1 to the number of positions, texture coordinates or normals in the file,
+/// or, if negative, back at most as many as precede the line. tobj (4.0.5) takes indices
+/// unchecked: one that reaches before the start of the file wraps to a huge number, whose
+/// product with the element size overflows (a panic, or a wrong vertex in a release build).
+fn check_obj_indices(source: &str) -> Result<(), String> {
+    const KINDS: [&str; 3] = ["v", "vt", "vn"];
+    const NAMES: [&str; 3] = ["vertex", "texture coordinate", "normal"];
+    let kind = |word: Option<&str>| KINDS.iter().position(|k| word == Some(*k));
+    let mut totals = [0usize; 3];
+    for line in source.lines() {
+        if let Some(k) = kind(line.split_whitespace().next()) {
+            totals[k] += 1;
+        }
+    }
+    let mut before = [0usize; 3];
+    for (n, line) in source.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        let first = words.next();
+        if let Some(k) = kind(first) {
+            before[k] += 1;
+            continue;
+        }
+        if !matches!(first, Some("f" | "l" | "p")) {
+            continue;
+        }
+        for word in words {
+            for (k, part) in word.split('/').enumerate().take(3) {
+                let Ok(x) = part.parse::<i64>() else {
+                    continue; // empty (`1//3`) or not a number: tobj reports the latter
+                };
+                let ok = if x < 0 {
+                    x.unsigned_abs() <= before[k] as u64
+                } else {
+                    x >= 1 && x as u64 <= totals[k] as u64
+                };
+                if !ok {
+                    return Err(format!(
+                        "line {}: `{word}` names {} {x}, but the file has {} (indices count from 1, negative ones back from the line)",
+                        n + 1,
+                        NAMES[k],
+                        totals[k]
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 /// An indexed triangle mesh with optional per-vertex normals.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct TriangleMesh {
@@ -36,6 +103,14 @@ pub enum MeshError {
         /// The file.
         path: String,
     },
+    /// The file parsed, but its mesh is not one this renderer can use.
+    #[error("OBJ file {path}: {reason}")]
+    Invalid {
+        /// The file.
+        path: String,
+        /// What is wrong ([`TriangleMesh::check`]).
+        reason: String,
+    },
     /// A PLY file could not be used.
     #[error(transparent)]
     Ply(#[from] PlyError),
@@ -61,6 +136,14 @@ impl TriangleMesh {
             single_index: true,
             ..Default::default()
         };
+        if let Ok(bytes) = std::fs::read(path) {
+            check_obj_indices(&String::from_utf8_lossy(&bytes)).map_err(|reason| {
+                MeshError::Invalid {
+                    path: path.display().to_string(),
+                    reason,
+                }
+            })?;
+        }
         let (models, _) = tobj::load_obj(path, &opts).map_err(|source| MeshError::Load {
             path: path.display().to_string(),
             source,
@@ -108,7 +191,52 @@ impl TriangleMesh {
                 path: path.display().to_string(),
             });
         }
+        mesh.check().map_err(|reason| MeshError::Invalid {
+            path: path.display().to_string(),
+            reason,
+        })?;
         Ok(mesh)
+    }
+
+    /// Checks a mesh read from a file before it is used: at most [`MAX_TRIANGLES`]
+    /// triangles, every index naming a vertex, normals and texture coordinates absent or
+    /// one per vertex, every number finite. `Err` says what is wrong and where (the first
+    /// offending triangle or vertex), so that a malformed file is an error rather than a
+    /// panic or a non-finite bounding box.
+    pub fn check(&self) -> Result<(), String> {
+        check_triangle_count(self.indices.len() as u64)?;
+        let n = self.positions.len();
+        if let Some((i, t)) = self
+            .indices
+            .iter()
+            .enumerate()
+            .find(|(_, t)| t.iter().any(|&k| k as usize >= n))
+        {
+            return Err(format!(
+                "triangle {i} names vertices {t:?}, but there are {n}"
+            ));
+        }
+        for (what, len) in [
+            ("normals", self.normals.len()),
+            ("texture coordinates", self.uvs.len()),
+        ] {
+            if len != 0 && len != n {
+                return Err(format!("{len} {what} for {n} vertices"));
+            }
+        }
+        let finite = |what: &str, bad: Option<usize>| match bad {
+            Some(i) => Err(format!("vertex {i} has a non-finite {what}")),
+            None => Ok(()),
+        };
+        finite(
+            "position",
+            self.positions.iter().position(|p| !p.is_finite()),
+        )?;
+        finite("normal", self.normals.iter().position(|n| !n.is_finite()))?;
+        finite(
+            "texture coordinate",
+            self.uvs.iter().position(|t| !t.is_finite()),
+        )
     }
 
     /// A unit sphere tessellated into `rings` x `segments` quads (two triangles each), with

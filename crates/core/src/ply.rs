@@ -5,10 +5,10 @@
 //! triangles along their first diagonal. Other elements and properties (colours) are
 //! ignored.
 
-use crate::mesh::TriangleMesh;
+use crate::mesh::{TriangleMesh, check_triangle_count};
 use glam::{Vec2, Vec3};
-use ply_rs_bw::parser::Parser;
-use ply_rs_bw::ply::{DefaultElement, Property};
+use ply_rs_bw::parser::{Parser, Reader};
+use ply_rs_bw::ply::{DefaultElement, Ply, Property};
 use std::path::Path;
 
 /// Why a PLY file could not be used.
@@ -39,13 +39,21 @@ pub fn load_ply(path: &Path) -> Result<TriangleMesh, PlyError> {
         path: p(),
         reason: e.to_string(),
     })?;
-    let ply = Parser::<DefaultElement>::new()
-        .read_ply(&mut std::io::BufReader::new(file))
-        .map_err(|e| PlyError::Read {
-            path: p(),
-            reason: e.to_string(),
-        })?;
+    let read = |e: ply_rs_bw::parser::ParseError| PlyError::Read {
+        path: p(),
+        reason: e.to_string(),
+    };
     let invalid = |reason: String| PlyError::Invalid { path: p(), reason };
+    let parser = Parser::<DefaultElement>::new();
+    let mut reader = Reader::new(std::io::BufReader::new(file));
+    let header = parser.read_header(&mut reader).map_err(read)?;
+    // Quads count twice: refuse a file that claims too many before reading its faces.
+    let claimed = header.elements.get("face").map_or(0, |f| f.count as u64);
+    check_triangle_count(claimed.saturating_mul(2))
+        .map_err(|e| invalid(format!("its header claims {claimed} faces: {e}")))?;
+    let mut ply = Ply::<DefaultElement>::new();
+    ply.payload = parser.read_payload(&mut reader, &header).map_err(read)?;
+    ply.header = header;
     let vertices = ply
         .payload
         .get("vertex")
@@ -114,6 +122,7 @@ fn mesh(vertices: &[DefaultElement], faces: &[DefaultElement]) -> Result<Triangl
     if mesh.indices.is_empty() {
         return Err("the file contains no faces".into());
     }
+    mesh.check()?;
     Ok(mesh)
 }
 

@@ -49,9 +49,16 @@ pub(super) fn fail<T, V>(value: &Spanned<V>, message: impl Into<String>) -> Chec
 
 /// A `toml` error as a one-line message at its span.
 pub(super) fn toml_error(e: &toml::de::Error) -> Located {
+    let message = e.message().lines().collect::<Vec<_>>().join(": ");
     Located {
         span: e.span().unwrap_or(0..0),
-        message: e.message().lines().collect::<Vec<_>>().join(": "),
+        // The parser's message is empty for some errors (a value cut off at the end of the
+        // file): never report an error without words.
+        message: if message.trim().is_empty() {
+            "malformed TOML here (a value or a closing bracket or quote may be missing)".into()
+        } else {
+            message
+        },
     }
 }
 
