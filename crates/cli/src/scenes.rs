@@ -23,6 +23,10 @@ pub fn print_list() {
         );
     }
     println!(
+        "Every built-in scene also takes (the same image, moved; see pt_core::scene::placement):\n{}",
+        params::table_markdown(builtin::PLACEMENT, Style::KeyValue)
+    );
+    println!(
         "Scene files: --scene FILE.toml (examples in scenes/; format in pt_core::scene_file), \
          or a Mitsuba 3 scene --scene FILE.xml [--param name=value ...] (the subset in pt_core::mitsuba)."
     );

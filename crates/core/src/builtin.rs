@@ -6,7 +6,9 @@ use crate::light::Environment;
 use crate::material::{Material, Texture};
 use crate::mesh::{transform_shape, unit_cube_faces};
 use crate::params::{Kind, Param, ParamError, Params, Style};
-use crate::scene::{Emission, MaterialId, RenderDefaults, Scene, SceneBuilder};
+use crate::scene::{
+    Emission, MaterialId, Placement, PlacementError, RenderDefaults, Scene, SceneBuilder,
+};
 use crate::shape::Shape;
 use crate::sky::{Sky, SkyParams};
 use glam::{Affine3A, Quat, Vec3};
@@ -130,6 +132,9 @@ pub enum BuiltinError {
     /// A parameter was refused.
     #[error(transparent)]
     Param(#[from] ParamError),
+    /// The scene could not be moved where `scale`, `dx`, `dy` and `dz` say.
+    #[error(transparent)]
+    Placement(#[from] PlacementError),
     /// The parameter list is not `key=value,...`.
     #[error("scene '{scene}': expected key=value, got '{text}'")]
     Syntax {
@@ -139,6 +144,49 @@ pub enum BuiltinError {
         text: String,
     },
 }
+
+/// The parameters every built-in scene takes besides its own: a [`Placement`] that scales
+/// the whole scene about the origin, then moves it (`cornell:scale=1e3,dx=1e4`). The image
+/// stays the same, up to f32 rounding; a scene too far from the origin for f32 is refused
+/// (see [`crate::scene::placement`]).
+pub const PLACEMENT: &[Param] = &[
+    Param {
+        name: "scale",
+        kind: Kind::Number {
+            min: 1e-6,
+            max: 1e6,
+        },
+        default: "1",
+        help: "every length of the scene, camera included, multiplied by this",
+    },
+    Param {
+        name: "dx",
+        kind: Kind::Number {
+            min: -1e30,
+            max: 1e30,
+        },
+        default: "0",
+        help: "then the scene moved by this along x",
+    },
+    Param {
+        name: "dy",
+        kind: Kind::Number {
+            min: -1e30,
+            max: 1e30,
+        },
+        default: "0",
+        help: "and along y",
+    },
+    Param {
+        name: "dz",
+        kind: Kind::Number {
+            min: -1e30,
+            max: 1e30,
+        },
+        default: "0",
+        help: "and along z",
+    },
+];
 
 /// The names of the built-in scenes, in listing order.
 pub fn names() -> Vec<&'static str> {
@@ -151,7 +199,8 @@ pub fn find(name: &str) -> Option<&'static Builtin> {
 }
 
 /// The built-in scene given by `spec`: a name, optionally followed by parameters as
-/// `name:key=value,key=value` (e.g. `furnace-closed:albedo=0.9,le=2`).
+/// `name:key=value,key=value` (e.g. `furnace-closed:albedo=0.9,le=2`): its own, and those
+/// of [`PLACEMENT`].
 pub fn load(spec: &str) -> Result<Scene, BuiltinError> {
     let (name, list) = spec.split_once(':').unwrap_or((spec, ""));
     let builtin = find(name).ok_or_else(|| BuiltinError::UnknownScene {
@@ -166,8 +215,22 @@ pub fn load(spec: &str) -> Result<Scene, BuiltinError> {
         given.push((k.to_string(), v.to_string()));
     }
     let owner = format!("scene '{name}'");
-    let params = Params::parse(&owner, builtin.params, &given, &[], Style::KeyValue)?;
-    Ok((builtin.build)(&params))
+    let table: Vec<Param> = builtin.params.iter().chain(PLACEMENT).copied().collect();
+    let params = Params::parse(&owner, &table, &given, &[], Style::KeyValue)?;
+    let scene = (builtin.build)(&params);
+    let placement = Placement {
+        scale: params.number("scale") as f32,
+        offset: Vec3::new(
+            params.number("dx") as f32,
+            params.number("dy") as f32,
+            params.number("dz") as f32,
+        ),
+    };
+    if placement == Placement::IDENTITY {
+        Ok(scene)
+    } else {
+        Ok(scene.placed(placement)?)
+    }
 }
 
 fn look_at(from: [f32; 3], to: [f32; 3], fov_deg: f32) -> CameraDesc {

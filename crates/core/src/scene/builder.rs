@@ -121,7 +121,7 @@ impl SceneBuilder {
         self
     }
 
-    fn push(
+    pub(super) fn push(
         &mut self,
         shape: Shape,
         material: MaterialId,

@@ -2,8 +2,10 @@
 
 mod builder;
 mod light_sampling;
+pub mod placement;
 
 pub use builder::{Emission, MaterialId, SceneBuilder};
+pub use placement::{Placement, PlacementError};
 
 use crate::aabb::Aabb;
 use crate::bvh::Bvh;
