@@ -156,6 +156,8 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     if width == 0 || height == 0 || args.repeat == 0 {
         return Err(usage("--width, --height and --repeat must be at least 1"));
     }
+    let from_scene = args.width.is_none() && args.height.is_none();
+    crate::limits::check_image(width, height, 1, from_scene)?;
     let variants = parse_variants(&args.variants, &scene)?;
     let reference = match &args.reference {
         Some(path) => {

@@ -210,9 +210,9 @@ pub fn run(args: &ReferenceArgs, given: &[(String, String)]) -> Result<(), CliEr
             args.spp,
         )
     };
-    if settings.width == 0 || settings.height == 0 || settings.spp == 0 {
-        return Err(usage("--width, --height and --spp must be at least 1"));
-    }
+    let from_scene = args.width.is_none() && args.height.is_none();
+    crate::limits::check_image(settings.width, settings.height, settings.spp, from_scene)?;
+    crate::limits::check_writable(&args.out, "--out")?;
     let c = cached(&scene, &settings, &args.stage, given)?;
     if let Some(dir) = args.out.parent().filter(|p| !p.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir)?;

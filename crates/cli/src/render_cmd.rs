@@ -1,6 +1,7 @@
 //! `pt render`: one image with one stage.
 
 use crate::error::{CliError, usage};
+use crate::limits;
 use crate::report::{Stats, advance, progress_bar};
 use crate::scenes;
 use crate::stages;
@@ -97,9 +98,8 @@ pub fn run(args: &RenderArgs, given: &[(String, String)]) -> Result<(), CliError
         time_limit: args.time,
         clock: args.clock.into(),
     };
-    if settings.width == 0 || settings.height == 0 || settings.spp == 0 {
-        return Err(usage("--width, --height and --spp must be at least 1"));
-    }
+    let from_scene = args.width.is_none() && args.height.is_none();
+    limits::check_image(settings.width, settings.height, settings.spp, from_scene)?;
     if let Some(t) = args.time.filter(|t| !(t.is_finite() && *t > 0.0)) {
         return Err(usage(format!(
             "--time {t}: must be a positive number of seconds"
@@ -110,6 +110,10 @@ pub fn run(args: &RenderArgs, given: &[(String, String)]) -> Result<(), CliError
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("out/{}-{}.png", scene.name, stage.name)));
     Format::from_path(&out).map_err(|e| usage(e.to_string()))?;
+    limits::check_writable(&out, "--out")?;
+    if let Some(path) = &args.stats {
+        limits::check_writable(path, "--stats")?;
+    }
 
     let bar = progress_bar(&format!("{} {}", stage.name, scene.name));
     let rendered = stages::render(stage.name, given, &scene, &settings, &|f| advance(&bar, f))?;
