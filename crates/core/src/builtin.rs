@@ -796,11 +796,11 @@ mod tests {
         );
         assert_eq!(
             message("furnace-closed:colour=1"),
-            "scene 'furnace-closed' takes no colour; it takes albedo, le"
+            "scene 'furnace-closed' takes no colour; it takes albedo, le, scale, dx, dy, dz"
         );
         assert_eq!(
             message("cornell:x=1"),
-            "scene 'cornell' takes no x; it takes none"
+            "scene 'cornell' takes no x; it takes scale, dx, dy, dz"
         );
         assert_eq!(
             message("cornell:x"),

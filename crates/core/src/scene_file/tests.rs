@@ -103,6 +103,20 @@ fn mesh_vertices_must_be_finite() {
             file = "nan.obj"
             material = "m"
         "#;
+    // The mesh's own check names the vertex; the error is located at the `file` key.
+    let e = parse_scene(source, "nan.toml", dir.path()).err().unwrap();
+    let e = e.to_string();
+    assert!(e.starts_with("nan.toml:11:20: OBJ file "), "{e}");
+    assert!(
+        e.ends_with("nan.obj: vertex 0 has a non-finite position"),
+        "{e}"
+    );
+    // A finite vertex beyond the scene file's range is the scene file's error.
+    std::fs::write(
+        dir.path().join("nan.obj"),
+        "v 1e10 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+    )
+    .unwrap();
     let e = parse_scene(source, "nan.toml", dir.path()).err().unwrap();
     assert_eq!(
         e.to_string(),
