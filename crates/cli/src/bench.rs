@@ -158,6 +158,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     }
     let from_scene = args.width.is_none() && args.height.is_none();
     crate::limits::check_image(width, height, 1, from_scene)?;
+    crate::limits::check_threads(args.threads)?;
     let variants = parse_variants(&args.variants, &scene)?;
     let reference = match &args.reference {
         Some(path) => {

@@ -46,6 +46,21 @@ pub fn check_image(width: u32, height: u32, spp: u32, from_scene: bool) -> Resul
     Ok(())
 }
 
+/// The most worker threads a render may ask for (0 means one per core): more cannot help
+/// on any machine this renders on, and creating a million of them fails.
+pub const MAX_THREADS: usize = 1024;
+
+/// Checks `--threads`: at most [`MAX_THREADS`].
+pub fn check_threads(threads: usize) -> Result<(), CliError> {
+    if threads > MAX_THREADS {
+        Err(usage(format!(
+            "--threads {threads}: at most {MAX_THREADS} (0 is one per core)"
+        )))
+    } else {
+        Ok(())
+    }
+}
+
 /// Checks that a file can be written at `path` (given as `option`, e.g. `--out`): it is not
 /// a directory, and its directory — or, if that does not exist yet, the nearest ancestor that
 /// does, in which the missing ones will be created — is a directory that accepts a new file.
@@ -102,6 +117,13 @@ mod tests {
         }
         let e = check_image(16384, 16384, 1, true).unwrap_err().to_string();
         assert!(e.contains("the scene's image size 16384x16384"), "{e}");
+    }
+
+    #[test]
+    fn thread_counts_are_capped() {
+        assert!(check_threads(0).is_ok() && check_threads(MAX_THREADS).is_ok());
+        let e = check_threads(1_000_000).unwrap_err().to_string();
+        assert!(e.contains("--threads 1000000"), "{e}");
     }
 
     #[test]

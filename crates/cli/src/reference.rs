@@ -212,6 +212,7 @@ pub fn run(args: &ReferenceArgs, given: &[(String, String)]) -> Result<(), CliEr
     };
     let from_scene = args.width.is_none() && args.height.is_none();
     crate::limits::check_image(settings.width, settings.height, settings.spp, from_scene)?;
+    crate::limits::check_threads(settings.threads)?;
     crate::limits::check_writable(&args.out, "--out")?;
     let c = cached(&scene, &settings, &args.stage, given)?;
     if let Some(dir) = args.out.parent().filter(|p| !p.as_os_str().is_empty()) {

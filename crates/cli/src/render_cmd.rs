@@ -100,6 +100,7 @@ pub fn run(args: &RenderArgs, given: &[(String, String)]) -> Result<(), CliError
     };
     let from_scene = args.width.is_none() && args.height.is_none();
     limits::check_image(settings.width, settings.height, settings.spp, from_scene)?;
+    limits::check_threads(settings.threads)?;
     if let Some(t) = args.time.filter(|t| !(t.is_finite() && *t > 0.0)) {
         return Err(usage(format!(
             "--time {t}: must be a positive number of seconds"

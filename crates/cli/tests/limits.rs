@@ -51,7 +51,7 @@ fn render(extra: &[&str]) -> Vec<String> {
 }
 
 #[test]
-fn impossible_image_sizes_and_sample_counts_are_refused() {
+fn impossible_image_sizes_sample_and_thread_counts_are_refused() {
     for (extra, needles) in [
         (
             &["--width", "100000", "--height", "100000", "--out", "a.png"][..],
@@ -68,6 +68,10 @@ fn impossible_image_sizes_and_sample_counts_are_refused() {
         ),
         (&["--spp=-1", "--out", "a.png"], &["--spp", "-1"]),
         (&["--time", "nan", "--out", "a.png"], &["--time"]),
+        (
+            &["--threads", "1000000", "--out", "a.png"],
+            &["--threads 1000000", "at most 1024"],
+        ),
     ] {
         let args = render(extra);
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
