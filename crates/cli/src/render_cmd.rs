@@ -1,6 +1,7 @@
 //! `pt render`: one image with one stage.
 
 use crate::error::{CliError, usage};
+use crate::limits;
 use crate::part;
 use crate::report::{Stats, advance, progress_bar};
 use crate::scenes;
@@ -111,9 +112,9 @@ pub fn run(args: &RenderArgs, given: &[(String, String)]) -> Result<(), CliError
         clock: args.clock.into(),
         sample_range: args.sample_range,
     };
-    if settings.width == 0 || settings.height == 0 || settings.spp == 0 {
-        return Err(usage("--width, --height and --spp must be at least 1"));
-    }
+    let from_scene = args.width.is_none() && args.height.is_none();
+    limits::check_image(settings.width, settings.height, settings.spp, from_scene)?;
+    limits::check_threads(settings.threads)?;
     if let Some(t) = args.time.filter(|t| !(t.is_finite() && *t > 0.0)) {
         return Err(usage(format!(
             "--time {t}: must be a positive number of seconds"
@@ -129,7 +130,10 @@ pub fn run(args: &RenderArgs, given: &[(String, String)]) -> Result<(), CliError
     if let Some((a, b)) = args.sample_range {
         part::check_render_range((a, b), &settings, format)?;
     }
-
+    limits::check_writable(&out, "--out")?;
+    if let Some(path) = &args.stats {
+        limits::check_writable(path, "--stats")?;
+    }
     if let Some(address) = &args.tev {
         tev::check_address(address)?;
     }
