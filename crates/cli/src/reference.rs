@@ -86,6 +86,14 @@ impl std::fmt::Write for Fnv {
     }
 }
 
+/// A stable hash of `scene`'s content (every primitive, material, light and the camera),
+/// in hex: equal for equal scenes on any machine.
+pub fn scene_hash(scene: &Scene) -> String {
+    let mut h = Fnv(0xcbf2_9ce4_8422_2325);
+    let _ = write!(h, "{scene:?}");
+    format!("{:016x}", h.0)
+}
+
 /// The cache key of a reference: the scene's content, the settings and the stage's
 /// resolved parameters.
 fn key(scene: &Scene, settings: &RenderSettings, stage: &str, params: &str) -> String {
@@ -210,9 +218,10 @@ pub fn run(args: &ReferenceArgs, given: &[(String, String)]) -> Result<(), CliEr
             args.spp,
         )
     };
-    if settings.width == 0 || settings.height == 0 || settings.spp == 0 {
-        return Err(usage("--width, --height and --spp must be at least 1"));
-    }
+    let from_scene = args.width.is_none() && args.height.is_none();
+    crate::limits::check_image(settings.width, settings.height, settings.spp, from_scene)?;
+    crate::limits::check_threads(settings.threads)?;
+    crate::limits::check_writable(&args.out, "--out")?;
     let c = cached(&scene, &settings, &args.stage, given)?;
     if let Some(dir) = args.out.parent().filter(|p| !p.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir)?;

@@ -6,7 +6,9 @@ use crate::light::Environment;
 use crate::material::{Material, Texture};
 use crate::mesh::{transform_shape, unit_cube_faces};
 use crate::params::{Kind, Param, ParamError, Params, Style};
-use crate::scene::{Emission, MaterialId, RenderDefaults, Scene, SceneBuilder};
+use crate::scene::{
+    Emission, MaterialId, Placement, PlacementError, RenderDefaults, Scene, SceneBuilder,
+};
 use crate::shape::Shape;
 use crate::sky::{Sky, SkyParams};
 use glam::{Affine3A, Quat, Vec3};
@@ -37,6 +39,18 @@ pub const BUILTINS: &[Builtin] = &[
         summary: "the cornell box with a mirror and a glass sphere: its light seen in a mirror, through glass, and a caustic",
         params: &[],
         build: |_| cornell_spheres(),
+    },
+    Builtin {
+        name: "cornell-ceiling",
+        summary: "cornell with its light turned to face the ceiling, 20 cm below it: light samples from the room see the lamp's black back, the room is lit by the bright patch of ceiling above it",
+        params: &[],
+        build: |_| cornell_ceiling(),
+    },
+    Builtin {
+        name: "two-rooms",
+        summary: "the camera's room lit only through a slit from a second room whose light faces away from it: light sampling finds nothing in view",
+        params: &[],
+        build: |_| two_rooms(),
     },
     Builtin {
         name: "furnace",
@@ -130,6 +144,9 @@ pub enum BuiltinError {
     /// A parameter was refused.
     #[error(transparent)]
     Param(#[from] ParamError),
+    /// The scene could not be moved where `scale`, `dx`, `dy` and `dz` say.
+    #[error(transparent)]
+    Placement(#[from] PlacementError),
     /// The parameter list is not `key=value,...`.
     #[error("scene '{scene}': expected key=value, got '{text}'")]
     Syntax {
@@ -139,6 +156,49 @@ pub enum BuiltinError {
         text: String,
     },
 }
+
+/// The parameters every built-in scene takes besides its own: a [`Placement`] that scales
+/// the whole scene about the origin, then moves it (`cornell:scale=1e3,dx=1e4`). The image
+/// stays the same, up to f32 rounding; a scene too far from the origin for f32 is refused
+/// (see [`crate::scene::placement`]).
+pub const PLACEMENT: &[Param] = &[
+    Param {
+        name: "scale",
+        kind: Kind::Number {
+            min: 1e-6,
+            max: 1e6,
+        },
+        default: "1",
+        help: "every length of the scene, camera included, multiplied by this",
+    },
+    Param {
+        name: "dx",
+        kind: Kind::Number {
+            min: -1e30,
+            max: 1e30,
+        },
+        default: "0",
+        help: "then the scene moved by this along x",
+    },
+    Param {
+        name: "dy",
+        kind: Kind::Number {
+            min: -1e30,
+            max: 1e30,
+        },
+        default: "0",
+        help: "and along y",
+    },
+    Param {
+        name: "dz",
+        kind: Kind::Number {
+            min: -1e30,
+            max: 1e30,
+        },
+        default: "0",
+        help: "and along z",
+    },
+];
 
 /// The names of the built-in scenes, in listing order.
 pub fn names() -> Vec<&'static str> {
@@ -151,7 +211,8 @@ pub fn find(name: &str) -> Option<&'static Builtin> {
 }
 
 /// The built-in scene given by `spec`: a name, optionally followed by parameters as
-/// `name:key=value,key=value` (e.g. `furnace-closed:albedo=0.9,le=2`).
+/// `name:key=value,key=value` (e.g. `furnace-closed:albedo=0.9,le=2`): its own, and those
+/// of [`PLACEMENT`].
 pub fn load(spec: &str) -> Result<Scene, BuiltinError> {
     let (name, list) = spec.split_once(':').unwrap_or((spec, ""));
     let builtin = find(name).ok_or_else(|| BuiltinError::UnknownScene {
@@ -166,8 +227,22 @@ pub fn load(spec: &str) -> Result<Scene, BuiltinError> {
         given.push((k.to_string(), v.to_string()));
     }
     let owner = format!("scene '{name}'");
-    let params = Params::parse(&owner, builtin.params, &given, &[], Style::KeyValue)?;
-    Ok((builtin.build)(&params))
+    let table: Vec<Param> = builtin.params.iter().chain(PLACEMENT).copied().collect();
+    let params = Params::parse(&owner, &table, &given, &[], Style::KeyValue)?;
+    let scene = (builtin.build)(&params);
+    let placement = Placement {
+        scale: params.number("scale") as f32,
+        offset: Vec3::new(
+            params.number("dx") as f32,
+            params.number("dy") as f32,
+            params.number("dz") as f32,
+        ),
+    };
+    if placement == Placement::IDENTITY {
+        Ok(scene)
+    } else {
+        Ok(scene.placed(placement)?)
+    }
 }
 
 fn look_at(from: [f32; 3], to: [f32; 3], fov_deg: f32) -> CameraDesc {
@@ -201,15 +276,20 @@ fn add_box(b: &mut SceneBuilder, t: Affine3A, material: MaterialId) {
 /// one-sided diffuse, a one-sided area light just below the ceiling, and two boxes.
 pub fn cornell() -> Scene {
     let (mut b, white) = cornell_shell("cornell");
+    cornell_boxes(&mut b, white);
+    b.build()
+}
+
+/// The tall and the short box of Mitsuba 3's `cornell_box()`, of the white material.
+fn cornell_boxes(b: &mut SceneBuilder, white: MaterialId) {
     let tall = Affine3A::from_translation(Vec3::new(-0.33, -0.4, -0.28))
         * Affine3A::from_rotation_y(18.25f32.to_radians())
         * Affine3A::from_scale(Vec3::new(0.3, 0.61, 0.3));
     let short = Affine3A::from_translation(Vec3::new(0.335, -0.7, 0.38))
         * Affine3A::from_rotation_y(-17f32.to_radians())
         * Affine3A::from_scale(Vec3::splat(0.3));
-    add_box(&mut b, tall, white);
-    add_box(&mut b, short, white);
-    b.build()
+    add_box(b, tall, white);
+    add_box(b, short, white);
 }
 
 /// The cornell box with a mirror sphere at the back left and a glass sphere at the front
@@ -241,9 +321,103 @@ pub fn cornell_spheres() -> Scene {
     b.build()
 }
 
+/// `cornell` with its light turned over to face the ceiling and lowered to 20 cm below it:
+/// light samples from the room see only the lamp's black back (only the ceiling and the top
+/// of the walls see its front), and the room is lit by the bright patch of ceiling above the
+/// lamp, which only a path that bounces there finds. (Left 1 cm below the ceiling, as in
+/// `cornell`, the lamp would hide that patch and let light out only through the 1 cm gap:
+/// a scene of fireflies for any path tracer.) A hard scene for light sampling (path
+/// guiding's lecture).
+pub fn cornell_ceiling() -> Scene {
+    let lamp = rect([-0.23, 0.8, -0.18], [0.0, 0.0, 0.38], [0.46, 0.0, 0.0]);
+    let (mut b, white) = cornell_shell_with("cornell-ceiling", lamp);
+    cornell_boxes(&mut b, white);
+    b.build()
+}
+
+/// Two rooms side by side along `z`, diffuse of albedo 0.7 throughout: the camera's room
+/// `[0, 4] x [0, 3] x [0, 4]` and a second one `z` in `[4, 7]` behind a wall at `z = 4`
+/// with a slit (`x` in `[1.9, 2.1]`, `y` in `[0, 2.4]`). The only light, a one-sided
+/// 1 x 1 emitter of radiance 50 in the second room, faces away from the slit (`+z`): every
+/// light sample from the camera's room sees its black back, so all light there arrives
+/// through the slit after bouncing off the second room's walls (the layout of
+/// `path-guiding-and-rr.md`).
+pub fn two_rooms() -> Scene {
+    let mut b = SceneBuilder::new("two-rooms", look_at([2.0, 1.5, 0.3], [2.0, 1.2, 4.0], 60.0));
+    let wall = b.material(Material::Diffuse {
+        albedo: Texture::Constant(Rgb::splat(0.7)),
+        two_sided: true,
+    });
+    let black = b.material(Material::diffuse(Rgb::BLACK));
+    let (w, h, d) = (4.0, 3.0, 7.0);
+    b.shape(
+        rect([0.0, 0.0, 0.0], [0.0, 0.0, d], [w, 0.0, 0.0]),
+        wall,
+        None,
+    ); // floor
+    b.shape(
+        rect([0.0, h, 0.0], [w, 0.0, 0.0], [0.0, 0.0, d]),
+        wall,
+        None,
+    ); // ceiling
+    b.shape(
+        rect([0.0, 0.0, 0.0], [0.0, h, 0.0], [0.0, 0.0, d]),
+        wall,
+        None,
+    ); // left
+    b.shape(
+        rect([w, 0.0, 0.0], [0.0, 0.0, d], [0.0, h, 0.0]),
+        wall,
+        None,
+    ); // right
+    b.shape(
+        rect([0.0, 0.0, 0.0], [w, 0.0, 0.0], [0.0, h, 0.0]),
+        wall,
+        None,
+    ); // behind the camera
+    b.shape(
+        rect([0.0, 0.0, d], [0.0, h, 0.0], [w, 0.0, 0.0]),
+        wall,
+        None,
+    ); // far wall
+    // The wall between the rooms, around the slit.
+    let (x0, x1, top) = (1.9, 2.1, 2.4);
+    b.shape(
+        rect([0.0, 0.0, 4.0], [x0, 0.0, 0.0], [0.0, h, 0.0]),
+        wall,
+        None,
+    );
+    b.shape(
+        rect([x1, 0.0, 4.0], [w - x1, 0.0, 0.0], [0.0, h, 0.0]),
+        wall,
+        None,
+    );
+    b.shape(
+        rect([x0, top, 4.0], [x1 - x0, 0.0, 0.0], [0.0, h - top, 0.0]),
+        wall,
+        None,
+    );
+    b.shape(
+        rect([2.5, 1.0, 4.3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
+        black,
+        Some(Emission {
+            le: Rgb::splat(50.0),
+            two_sided: false,
+        }),
+    );
+    b.build()
+}
+
 /// The five walls and the light of Mitsuba 3's `cornell_box()`, with its camera and
 /// defaults; returns the builder and the white wall material.
 fn cornell_shell(name: &str) -> (SceneBuilder, MaterialId) {
+    let lamp = rect([-0.23, 0.99, -0.18], [0.46, 0.0, 0.0], [0.0, 0.0, 0.38]);
+    cornell_shell_with(name, lamp)
+}
+
+/// The five walls of Mitsuba 3's `cornell_box()` with its camera and light, the light's
+/// shape being `lamp` (a one-sided emitter facing along its normal, of the white material).
+fn cornell_shell_with(name: &str, lamp: Shape) -> (SceneBuilder, MaterialId) {
     let mut b = SceneBuilder::new(name, look_at([0.0, 0.0, 3.9], [0.0, 0.0, 0.0], 39.3077));
     let white = b.material(Material::diffuse(Rgb::new(0.885809, 0.698859, 0.666422)));
     let red = b.material(Material::diffuse(Rgb::new(0.570068, 0.0430135, 0.0443706)));
@@ -278,11 +452,7 @@ fn cornell_shell(name: &str) -> (SceneBuilder, MaterialId) {
         le: Rgb::new(18.387, 13.9873, 6.75357),
         two_sided: false,
     };
-    b.shape(
-        rect([-0.23, 0.99, -0.18], [0.46, 0.0, 0.0], [0.0, 0.0, 0.38]),
-        white,
-        Some(light),
-    );
+    b.shape(lamp, white, Some(light));
     (b, white)
 }
 
@@ -733,11 +903,11 @@ mod tests {
         );
         assert_eq!(
             message("furnace-closed:colour=1"),
-            "scene 'furnace-closed' takes no colour; it takes albedo, le"
+            "scene 'furnace-closed' takes no colour; it takes albedo, le, scale, dx, dy, dz"
         );
         assert_eq!(
             message("cornell:x=1"),
-            "scene 'cornell' takes no x; it takes none"
+            "scene 'cornell' takes no x; it takes scale, dx, dy, dz"
         );
         assert_eq!(
             message("cornell:x"),

@@ -122,7 +122,7 @@ impl SceneBuilder {
         self
     }
 
-    fn push(
+    pub(super) fn push(
         &mut self,
         shape: Shape,
         material: MaterialId,
