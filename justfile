@@ -45,6 +45,24 @@ exercise-glossy:
     mkdir -p out/exercises
     for s in bsdf light-solid-angle mis; do cargo run --release -q -- render --stage mc-estimator --scene glossy-lights --spp 16 --strategy $s --out out/exercises/glossy-lights-$s.png || exit 1; done
 
+# The lectures as a book in out/book/ (mdBook; installed if missing): chapters lectures/*.md as SUMMARY.md lists them, with the figures `just figures STAGE` wrote into out/STAGE/.  (cargo install mdbook --locked; mdbook build)
+book:
+    #!/usr/bin/env bash
+    set -euo pipefail
+    command -v mdbook > /dev/null || cargo install mdbook --locked
+    shopt -s nullglob
+    rm -rf target/book-src
+    mkdir -p target/book-src/figures
+    cp lectures/*.md target/book-src/
+    sed -i 's#](\.\./out/#](figures/#g' target/book-src/*.md
+    for d in out/*/; do
+        case "$d" in out/book/) continue ;; esac
+        mkdir -p "target/book-src/figures/$(basename "$d")"
+        find "$d" -maxdepth 1 -name '*.png' -exec cp {} "target/book-src/figures/$(basename "$d")/" \;
+    done
+    mdbook build
+    echo "the book: out/book/index.html"
+
 # The whole test suite, as CI runs it.  (cargo test --workspace)
 test:
     cargo test --workspace
@@ -165,6 +183,35 @@ exercise-rr-min-depth:
         args+=(--variant "russian-roulette --rr throughput --rr-min-depth $n")
     done
     cargo run --release -q -- bench --scene cornell --width 128 --height 128 --time 2 --reference-spp 2048 "${args[@]}" --json out/exercises/rr-min-depth.json
+
+# ---- Lecture 6: path guiding ----
+
+# Lecture 6, predict then measure: stage 5 against path guiding at equal time (8 s each, training included) on two-rooms, cornell-ceiling and cornell.  (pt reference --stage path-guiding ...; pt bench --variant ... --time 8 --clock cpu)
+exercise-guiding:
+    #!/usr/bin/env bash
+    set -euo pipefail
+    mkdir -p out/exercises
+    for scene in two-rooms:96 cornell-ceiling:128 cornell:128; do
+        height=${scene#*:}
+        scene=${scene%:*}
+        size="--scene $scene --width 128 --height $height"
+        cargo run --release -q -- reference --stage path-guiding $size --spp 8192 --out out/exercises/$scene-guided-reference.exr
+        echo "$scene:"
+        cargo run --release -q -- bench $size --time 8 --clock cpu --reference out/exercises/$scene-guided-reference.exr --variant "russian-roulette" --variant "russian-roulette --sampling bsdf" --variant "path-guiding" --json out/exercises/guiding-$scene.json
+    done
+
+# Lecture 6, tune: the BSDF fraction alpha of path guiding from 0.1 to 0.9 on cornell-ceiling at equal time (6 s each).  (pt bench --variant "path-guiding --bsdf-fraction A" ...)
+exercise-alpha:
+    #!/usr/bin/env bash
+    set -euo pipefail
+    mkdir -p out/exercises
+    size="--scene cornell-ceiling --width 128 --height 128"
+    cargo run --release -q -- reference --stage path-guiding $size --spp 8192 --out out/exercises/cornell-ceiling-guided-reference.exr
+    args=()
+    for a in 0.1 0.25 0.5 0.75 0.9 1; do
+        args+=(--variant "path-guiding --bsdf-fraction $a")
+    done
+    cargo run --release -q -- bench $size --time 6 --clock cpu --reference out/exercises/cornell-ceiling-guided-reference.exr "${args[@]}" --json out/exercises/alpha.json
 
 # Peer benchmark against Mitsuba 3 on cornell at equal time: seconds, MSE, efficiency table (installs Mitsuba into target/peer-venv; see bench/peer/README.md).  (python3 bench/peer/peer_bench.py)
 peer-bench *ARGS:

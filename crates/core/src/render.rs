@@ -29,6 +29,24 @@ pub const TILE: u32 = 16;
 /// Reports progress as the fraction of the work done, in `[0, 1]`.
 pub type Progress<'a> = dyn Fn(f64) + Sync + 'a;
 
+/// The pixels of one tile just finished by a pass, for a live view.
+#[derive(Clone, Copy, Debug)]
+pub struct TileView<'a> {
+    /// Left column.
+    pub x0: u32,
+    /// Top row.
+    pub y0: u32,
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// The tile's pixels with every sample so far, row-major.
+    pub pixels: &'a [PixelStats],
+}
+
+/// Sees each tile as it finishes (called from the worker threads).
+pub type TileObserver<'a> = dyn Fn(&TileView<'_>) + Sync + 'a;
+
 /// What to render.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RenderSettings {
@@ -52,6 +70,10 @@ pub struct RenderSettings {
     /// Stop sampling each pixel once its estimated relative error is small enough
     /// ([`Adaptive`]); `None` gives every pixel the same samples.
     pub adaptive: Option<Adaptive>,
+    /// Render only the sample indices `start..end` of `0..spp` in every pixel (one part of
+    /// a render split over machines, with the random streams of the full render); `None`
+    /// renders all `spp`.
+    pub sample_range: Option<(u32, u32)>,
 }
 
 /// Adaptive sampling: after `min_spp` samples, and then after each pass (passes double the
@@ -185,6 +207,7 @@ impl RenderSettings {
             clock: Clock::Wall,
             sampler: SamplerKind::default(),
             adaptive: None,
+            sample_range: None,
         }
     }
 }
@@ -297,6 +320,26 @@ impl Renderer {
         N: Fn() -> S + Sync,
         L: Fn(&mut S, &Ray, &mut Sampler) -> Rgb + Sync,
     {
+        self.pass_where(film, samples, None, new_tile, li, &|_| tile_done())
+    }
+
+    /// [`Renderer::pass`], showing each finished tile's pixels to `tile_done`.
+    ///
+    /// # Panics
+    /// If `film` does not have the renderer's resolution.
+    pub fn pass_observed<S, N, L>(
+        &self,
+        film: &mut Film,
+        samples: Range<u32>,
+        new_tile: N,
+        li: L,
+        tile_done: &TileObserver<'_>,
+    ) -> (Vec<S>, PassStats)
+    where
+        S: Send,
+        N: Fn() -> S + Sync,
+        L: Fn(&mut S, &Ray, &mut Sampler) -> Rgb + Sync,
+    {
         self.pass_where(film, samples, None, new_tile, li, tile_done)
     }
 
@@ -305,7 +348,8 @@ impl Renderer {
     ///
     /// Each tile gets a fresh state from `new_tile`; `li(state, ray, sampler)` estimates the
     /// radiance along a camera ray; the tiles' states are returned in tile order (row-major),
-    /// so merging them in that order is deterministic. `tile_done` is called after each tile.
+    /// so merging them in that order is deterministic. `tile_done` is shown each finished
+    /// tile's pixels.
     ///
     /// # Panics
     /// If `film` (or `active`) does not have the renderer's resolution.
@@ -316,7 +360,7 @@ impl Renderer {
         active: Option<&[bool]>,
         new_tile: N,
         li: L,
-        tile_done: &(dyn Fn() + Sync),
+        tile_done: &TileObserver<'_>,
     ) -> (Vec<S>, PassStats)
     where
         S: Send,
@@ -360,7 +404,13 @@ impl Renderer {
                         }
                     }
                     let rays = stats::take_thread_counts();
-                    tile_done();
+                    tile_done(&TileView {
+                        x0,
+                        y0,
+                        width: w,
+                        height: h,
+                        pixels: &pixels,
+                    });
                     TileResult {
                         x0,
                         y0,
@@ -415,23 +465,36 @@ pub fn render<I: Integrator + ?Sized>(
     settings: &RenderSettings,
     progress: &Progress<'_>,
 ) -> Render {
+    render_observed(scene, integrator, settings, progress, &|_| {})
+}
+
+/// [`render`], showing each finished tile of every pass to `on_tile` (a live view).
+pub fn render_observed<I: Integrator + ?Sized>(
+    scene: &Scene,
+    integrator: &I,
+    settings: &RenderSettings,
+    progress: &Progress<'_>,
+    on_tile: &TileObserver<'_>,
+) -> Render {
     let watch = Stopwatch::start(settings.clock, settings.threads);
     let renderer = Renderer::new(scene, settings);
     let mut film = Film::new(settings.width, settings.height);
     let mut stats = RenderStats::default();
     let mut active = settings.adaptive.map(|_| vec![true; film.pixels.len()]);
     let mut active_pixels = film.pixels.len() as u64;
-    let first = settings.adaptive.map_or(1, |a| a.min_spp);
-    let mut done = 0u32;
-    while done < settings.spp && active_pixels > 0 {
-        let n = if done == 0 {
+    let (first, end) = settings.sample_range.unwrap_or((0, settings.spp));
+    let first_pass = settings.adaptive.map_or(1, |a| a.min_spp);
+    let mut done = first;
+    while done < end && active_pixels > 0 {
+        let taken = done - first;
+        let n = if taken == 0 {
             match (settings.time_limit, settings.adaptive) {
-                (None, None) => settings.spp,
-                _ => first,
+                (None, None) => end - first,
+                _ => first_pass,
             }
         } else {
             match settings.time_limit {
-                None => done,
+                None => taken,
                 Some(limit) => {
                     let elapsed = watch.seconds();
                     let per_sample = elapsed / stats.samples.max(1) as f64;
@@ -440,22 +503,23 @@ pub fn render<I: Integrator + ?Sized>(
                     if affordable < 1.0 {
                         break;
                     }
-                    (affordable.min(f64::from(u32::MAX)) as u32).min(done)
+                    (affordable.min(f64::from(u32::MAX)) as u32).min(taken)
                 }
             }
         }
-        .min(settings.spp - done);
+        .min(end - done);
         let tile_count = renderer.tile_count() as f64;
         let tiles_done = AtomicUsize::new(0);
-        let tile_done = || {
+        let tile_done = |tile: &TileView<'_>| {
             let t = tiles_done.fetch_add(1, Ordering::Relaxed) + 1;
             progress(match settings.time_limit {
                 None => {
-                    (f64::from(done) + f64::from(n) * t as f64 / tile_count)
-                        / f64::from(settings.spp)
+                    (f64::from(taken) + f64::from(n) * t as f64 / tile_count)
+                        / f64::from(end - first)
                 }
                 Some(limit) => (watch.seconds() / limit).min(1.0),
             });
+            on_tile(tile);
         };
         let (_, pass) = renderer.pass_where(
             &mut film,
@@ -478,7 +542,7 @@ pub fn render<I: Integrator + ?Sized>(
             }
         }
     }
-    stats.spp = done;
+    stats.spp = done - first;
     (stats.seconds, stats.wall_seconds, stats.cpu_seconds) = watch.read();
     Render { film, stats }
 }
@@ -549,6 +613,39 @@ mod tests {
         assert!(e.contains("NaN"), "{e}");
         let e = Adaptive::new(0.1, 1).unwrap_err().to_string();
         assert!(e.contains("--min-spp 1"), "{e}");
+    }
+
+    /// Parts rendered with sample ranges hold exactly the samples of the full render: their
+    /// merge has the full render's counts and, within rounding, its statistics.
+    #[test]
+    fn sample_ranges_are_parts_of_the_full_render() {
+        let scene = builtin::load("cornell").expect("built-in");
+        let settings = RenderSettings::new(12, 10, 7);
+        let integrator = DebugIntegrator { aov: Aov::Distance };
+        let whole = render(&scene, &integrator, &settings, &|_| {});
+        let part = |a, b| {
+            let s = RenderSettings {
+                sample_range: Some((a, b)),
+                ..settings
+            };
+            render(&scene, &integrator, &s, &|_| {})
+        };
+        let (a, b) = (part(0, 3), part(3, 7));
+        assert_eq!((a.stats.spp, b.stats.spp), (3, 4));
+        for ((w, a), b) in whole
+            .film
+            .pixels
+            .iter()
+            .zip(&a.film.pixels)
+            .zip(&b.film.pixels)
+        {
+            let m = a.merge(b);
+            assert_eq!(m.count(), w.count());
+            for (x, y) in m.mean().iter().zip(w.mean()) {
+                assert!((x - y).abs() <= 1e-12 * y.abs(), "{x} vs {y}");
+            }
+        }
+        assert_eq!(part(0, 7).film, whole.film);
     }
 
     /// A time limit stops a render early, after at least one sample per pixel.
