@@ -6,7 +6,7 @@
 //! reservoirs) fit the same interface.
 
 use crate::distribution::Distribution1D;
-use crate::light::{Light, LightSelect};
+use crate::light::LightSelect;
 use crate::scene::Scene;
 use glam::Vec3;
 
@@ -93,16 +93,9 @@ impl LightSampler {
 /// The emitted power of every light of `scene`, for choosing by power. A light whose power
 /// is not finite or not positive gets 0: it cannot be chosen.
 fn powers(scene: &Scene) -> Vec<f64> {
-    let radius = scene.radius();
-    scene
-        .lights
-        .iter()
-        .map(|l| {
-            let area = match l {
-                Light::Area { prim, .. } => scene.prims[*prim as usize].shape.area(),
-                _ => 0.0,
-            };
-            let power = l.power(area, radius);
+    (0..scene.lights.len())
+        .map(|i| {
+            let power = scene.light_power(i);
             if power.is_finite() {
                 power.max(0.0)
             } else {

@@ -22,7 +22,7 @@ use pt_core::light::LightPoint;
 use pt_core::sampling::square_to_uniform_sphere;
 use pt_core::shape::{Shape, ShapeHit};
 use pt_core::{Hit, Ray, Scene};
-use pt_testkit::random::{ShapeSizes, scene_of, shape, uniform, unit2, v3};
+use pt_testkit::random::{ShapeSizes, place, scene_of, shape, uniform, unit2, v3};
 
 /// Shapes of size ~1 near the origin (scaled and moved by [`place`]): corners and centres in
 /// `[-1, 1)^3`, edges of length up to ~1.7.
@@ -33,26 +33,6 @@ const UNIT_SIZES: ShapeSizes = ShapeSizes {
     min_radius: 0.05,
     max_radius: 1.0,
 };
-
-/// `s` scaled by `scale` about the origin, then translated by `offset`.
-fn place(s: &Shape, scale: f32, offset: Vec3) -> Shape {
-    match *s {
-        Shape::Triangle { p0, e1, e2 } => Shape::Triangle {
-            p0: p0 * scale + offset,
-            e1: e1 * scale,
-            e2: e2 * scale,
-        },
-        Shape::Parallelogram { p0, e1, e2 } => Shape::Parallelogram {
-            p0: p0 * scale + offset,
-            e1: e1 * scale,
-            e2: e2 * scale,
-        },
-        Shape::Sphere { center, radius } => Shape::Sphere {
-            center: center * scale + offset,
-            radius: radius * scale,
-        },
-    }
-}
 
 /// The largest extent of a shape, its "size".
 fn size(s: &Shape) -> f32 {

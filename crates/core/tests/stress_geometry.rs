@@ -24,7 +24,7 @@ use proptest::prelude::*;
 use proptest::sample::select;
 use proptest::test_runner::RngSeed;
 use pt_core::camera::{Camera, CameraDesc};
-use pt_core::light::{Light, LightSampling, LightSelect};
+use pt_core::light::{LightSampling, LightSelect};
 use pt_core::light_sampler::LightSampler;
 use pt_core::material::Material;
 use pt_core::mesh::{transform_shape, unit_cube_faces};
@@ -33,6 +33,7 @@ use pt_core::sampling::square_to_uniform_sphere;
 use pt_core::scene::Emission;
 use pt_core::shape::{self, Shape, ShapeHit, SurfacePoint};
 use pt_core::{Hit, Ray, Rgb, Scene, SceneBuilder};
+use pt_testkit::random::place;
 
 // ---------------------------------------------------------------------------------------------
 // Generators (floats from integers: proptest's float ranges can trip a debug assertion).
@@ -100,26 +101,6 @@ fn unit_shape() -> impl Strategy<Value = Shape> {
         2 => unit_planar(),
         1 => (v3(1.0), uniform(0.05, 1.0)).prop_map(|(center, radius)| Shape::Sphere { center, radius }),
     ]
-}
-
-/// `s` scaled by `scale` about the origin, then translated by `offset`.
-fn place(s: &Shape, scale: f32, offset: Vec3) -> Shape {
-    match *s {
-        Shape::Triangle { p0, e1, e2 } => Shape::Triangle {
-            p0: p0 * scale + offset,
-            e1: e1 * scale,
-            e2: e2 * scale,
-        },
-        Shape::Parallelogram { p0, e1, e2 } => Shape::Parallelogram {
-            p0: p0 * scale + offset,
-            e1: e1 * scale,
-            e2: e2 * scale,
-        },
-        Shape::Sphere { center, radius } => Shape::Sphere {
-            center: center * scale + offset,
-            radius: radius * scale,
-        },
-    }
 }
 
 /// The size of a shape: its diameter, or its longest edge or diagonal.
@@ -1250,11 +1231,7 @@ proptest! {
             let sampler = LightSampler::new(&scene, sel);
             let mut sum = 0.0f64;
             for (i, light) in scene.lights.iter().enumerate() {
-                let area = match light {
-                    Light::Area { prim, .. } => scene.prims[*prim as usize].shape.area(),
-                    _ => 0.0,
-                };
-                let power = light.power(area, scene.radius());
+                let power = scene.light_power(i);
                 prop_assert!(power.is_finite() && power >= 0.0, "power {power} of {light:?}");
                 let pmf = sampler.pmf(p0, i);
                 prop_assert!(pmf.is_finite() && (0.0..=1.0).contains(&pmf), "pmf {pmf} of light {i}");

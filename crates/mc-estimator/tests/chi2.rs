@@ -420,17 +420,9 @@ fn selection_case(name: &str, select: LightSelect) -> Chi2 {
         "{name}: light probabilities sum to {total}"
     );
     if select == LightSelect::Power {
-        // Proportional to `Light::power`, each area light with its shape's area.
-        let power: Vec<f64> = scene
-            .lights
-            .iter()
-            .map(|l| {
-                let area = match l {
-                    Light::Area { prim, .. } => scene.prims[*prim as usize].shape.area(),
-                    _ => 0.0,
-                };
-                l.power(area, scene.radius())
-            })
+        // Proportional to `Scene::light_power`, each area light with its shape's area.
+        let power: Vec<f64> = (0..scene.lights.len())
+            .map(|i| scene.light_power(i))
             .collect();
         let total_power: f64 = power.iter().sum();
         for (i, (p, w)) in pmf.iter().zip(&power).enumerate() {

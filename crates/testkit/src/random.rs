@@ -87,6 +87,28 @@ pub fn shape(sizes: ShapeSizes) -> impl Strategy<Value = Shape> {
     ]
 }
 
+/// `s` scaled by `scale` about the origin, then translated by `offset`, computed exactly as
+/// written (`p0 * scale + offset`, `e1 * scale`, ...), so that tests at extreme scales know
+/// what rounding the placed shape carries.
+pub fn place(s: &Shape, scale: f32, offset: Vec3) -> Shape {
+    match *s {
+        Shape::Triangle { p0, e1, e2 } => Shape::Triangle {
+            p0: p0 * scale + offset,
+            e1: e1 * scale,
+            e2: e2 * scale,
+        },
+        Shape::Parallelogram { p0, e1, e2 } => Shape::Parallelogram {
+            p0: p0 * scale + offset,
+            e1: e1 * scale,
+            e2: e2 * scale,
+        },
+        Shape::Sphere { center, radius } => Shape::Sphere {
+            center: center * scale + offset,
+            radius: radius * scale,
+        },
+    }
+}
+
 /// The scene `name` of `shapes` in the given order, all of one grey diffuse material, built
 /// with [`SceneBuilder`] (which reorders them into BVH leaf order) and without lights. Its
 /// camera looks from `+z` at the origin: such scenes are for ray queries, not for rendering.

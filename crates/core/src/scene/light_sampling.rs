@@ -133,6 +133,17 @@ impl Scene {
         }
     }
 
+    /// Radiant power of light `i` (see [`Light::power`]): what choosing lights by power
+    /// weighs them by.
+    pub fn light_power(&self, i: usize) -> f64 {
+        let light = &self.lights[i];
+        let area = match light {
+            Light::Area { prim, .. } => self.prims[*prim as usize].shape.area(),
+            _ => 0.0,
+        };
+        light.power(area, self.radius())
+    }
+
     /// Density in solid angle with which the environment would be sampled in direction `w`.
     pub fn env_pdf(&self, w: Vec3) -> f32 {
         self.environment().map_or(0.0, |e| e.pdf(w))
