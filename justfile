@@ -30,6 +30,10 @@ check STAGE:
 student *ARGS:
     cargo run -p xtask -- student ../pt-student {{ARGS}}
 
+# The student tree with every exercise stripped passes fmt and clippy -D warnings (a step of `just ci`).  (bash .ci/student-check)
+student-check:
+    bash .ci/student-check
+
 # Rewrite the code blocks of lectures/*.md from the anchored source.  (cargo run -p xtask -- lectures)
 lectures:
     cargo run -p xtask -- lectures

@@ -2,12 +2,12 @@
 //! memory, every exercise marker pair in the sources is well formed, each exercise is set by
 //! exactly one lecture, the stripped sources hold a `todo!` for each exercise while their
 //! anchors still resolve, no line of an answer is left in the student's file or lecture, and
-//! solving every lecture gives the workspace back; written to disk, the tree passes
-//! `cargo fmt --check` and `cargo clippy -- -D warnings`.
+//! solving every lecture gives the workspace back. That the tree written to disk builds
+//! without a warning is checked by `.ci/student-check`, a step of `.ci/run` (a test cannot run
+//! cargo in the target directory `cargo test` holds locked).
 
 use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::PathBuf;
 use xtask::{lectures, markers, student};
 
 #[test]
@@ -124,48 +124,4 @@ fn no_answer_is_left_next_to_its_todo() {
         }
     }
     assert!(checked > 20, "only {checked} lines checked");
-}
-
-/// The student tree builds without a warning: written into a temporary directory with
-/// every exercise stripped, it passes `cargo fmt --check` and `cargo clippy --workspace
-/// --all-targets -- -D warnings`, the steps of `just ci` before the tests (which fail there by
-/// design). Stripping a body only removes uses of items, so the tree with every exercise
-/// stripped has every warning a partly solved one (`--solved-up-to N`) can have.
-///
-/// Cost: clippy builds in a target directory of its own, kept between runs under this
-/// workspace's `target/tmp/student-target` (sharing this tree's would mix up the two trees'
-/// crates): minutes the first time, for every dependency (376 s measured, one build job on
-/// two cores loaded by other work), then 15 to 20 s, for the workspace's crates.
-#[test]
-fn the_student_tree_builds_without_warnings() {
-    let root = student::workspace_root();
-    let tree = tempfile::tempdir().expect("a temporary directory");
-    let dir = tree.path().join("pt-student");
-    student::write_student_tree(&root, &dir, 0).expect("the student tree is written");
-    let target = Path::new(env!("CARGO_TARGET_TMPDIR")).join("student-target");
-    let run = |args: &[&str]| {
-        let out = Command::new(env!("CARGO"))
-            .args(args)
-            .current_dir(&dir)
-            .env("CARGO_TARGET_DIR", &target)
-            .output()
-            .expect("cargo runs");
-        assert!(
-            out.status.success(),
-            "`cargo {}` fails in the student tree:\n{}{}",
-            args.join(" "),
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        );
-    };
-    run(&["fmt", "--all", "--", "--check"]);
-    run(&[
-        "clippy",
-        "--workspace",
-        "--all-targets",
-        "--offline",
-        "--",
-        "-D",
-        "warnings",
-    ]);
 }
