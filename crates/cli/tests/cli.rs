@@ -2,15 +2,9 @@
 //! and exit code 2 with no output file on bad input.
 
 use std::path::Path;
-use std::process::{Command, Output};
 
-fn pt(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pt"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("pt runs")
-}
+mod common;
+use common::pt;
 
 fn files_in(dir: &Path) -> usize {
     std::fs::read_dir(dir).expect("readable").count()

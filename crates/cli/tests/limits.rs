@@ -3,15 +3,9 @@
 //! file behind.
 
 use std::path::Path;
-use std::process::{Command, Output};
 
-fn pt(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pt"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("pt runs")
-}
+mod common;
+use common::pt;
 
 /// The names of the entries of `dir`.
 fn entries(dir: &Path) -> Vec<String> {

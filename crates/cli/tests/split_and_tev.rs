@@ -6,15 +6,10 @@ use pt_core::image_io::{Channels, RgbImage};
 use std::io::Read;
 use std::net::TcpListener;
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn pt(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pt"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("pt runs")
-}
+mod common;
+use common::pt;
 
 fn ok(out: &Output) -> String {
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
