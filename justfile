@@ -217,6 +217,10 @@ exercise-alpha:
     done
     cargo run --release -q -- bench $size --time 6 --clock cpu --reference out/exercises/cornell-ceiling-guided-reference.exr "${args[@]}" --json out/exercises/alpha.json
 
+# The hand-written BVH against the obvhs crate's wide BVH on cornell and a 1M-triangle mesh: rays/s and build time (bench/obvhs, outside the workspace).  (cargo run --release in bench/obvhs)
+bvh-compare:
+    cargo run --release -q --manifest-path bench/obvhs/Cargo.toml --target-dir target/bvh-compare
+
 # Peer benchmark against Mitsuba 3 on cornell at equal time: seconds, MSE, efficiency table (installs Mitsuba into target/peer-venv; see bench/peer/README.md).  (python3 bench/peer/peer_bench.py)
 peer-bench *ARGS:
     python3 bench/peer/peer_bench.py {{ARGS}}

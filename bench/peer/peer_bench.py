@@ -32,7 +32,11 @@ WIDTH = HEIGHT = 256
 # counts bounces: Mitsuba's 8 is pt's 7.
 MITSUBA_MAX_DEPTH = 8
 PT_MAX_DEPTH = MITSUBA_MAX_DEPTH - 1
-PT_BASE = ["render", "--stage", "iterative-pt", "--scene", "cornell", "--max-depth", str(PT_MAX_DEPTH)]
+PT_BASE = ["render", "--scene", "cornell", "--max-depth", str(PT_MAX_DEPTH)]
+# pt's rows: a stage and its options each. The first is like-for-like with Mitsuba's default
+# (stage 4 with independent samples, no roulette); the second is what pt renders by default
+# for a plain path tracer (stage 5's throughput roulette, Owen-scrambled Sobol).
+PT_VARIANTS = ["iterative-pt --sampler independent", "russian-roulette --sampler sobol"]
 
 VARIANTS = ["llvm_ad_rgb", "scalar_rgb"]
 SAMPLERS = ["independent", "multijitter"]
@@ -48,11 +52,6 @@ LLVM_CANDIDATES = [
 ]
 LLVM_INSTALL = "apt-get update && apt-get install -y libllvm19"
 
-# pt has no `--time` yet, so equal time is reached by calibration: a short run measures pt's
-# seconds per spp and pt then renders the spp that fills the target time. When `pt render
-# --time SECONDS` exists, set this to True: pt then renders progressively for exactly the
-# target time and its --stats JSON reports the spp it reached. Nothing else changes.
-PT_HAS_TIME_OPTION = False
 
 
 def log(msg: str) -> None:
@@ -152,7 +151,7 @@ class Bench:
                 warmup_spp: int = 0, passes: int = 1, filt: str = "box", rr_depth: int | None = None) -> dict:
         """Runs the worker: `repeat` renders of `spp` spp (each the mean of `passes` passes)."""
         stats = self.out / f"{tag}.json"
-        cmd = [venv_python(), __file__, "_mitsuba-worker", "--variant", variant, "--sampler", sampler,
+        cmd = [venv_python(), __file__, "_mitsuba-worker", "--clock", self.args.clock, "--variant", variant, "--sampler", sampler,
                "--spp", spp, "--repeat", repeat, "--seed", seed, "--passes", passes, "--filter", filt,
                "--threads", self.args.threads, "--out-prefix", self.out / tag, "--stats", stats]
         if warmup_spp:
@@ -163,10 +162,11 @@ class Bench:
         run(cmd, env=env)
         return json.loads(stats.read_text())
 
-    def pt_render(self, out: Path, budget: list, seed: int) -> dict:
+    def pt_render(self, out: Path, budget: list, seed: int, variant: str = PT_VARIANTS[0]) -> dict:
+        stage, *options = variant.split()
         stats = out.with_suffix(".json")
-        cmd = [self.pt, *PT_BASE, "--threads", self.args.threads, *budget, "--seed", seed,
-               "--out", out, "--stats", stats]
+        cmd = [self.pt, *PT_BASE, "--stage", stage, *options, "--threads", self.args.threads,
+               "--clock", self.args.clock, *budget, "--seed", seed, "--out", out, "--stats", stats]
         run(cmd, stdout=subprocess.DEVNULL)
         return json.loads(stats.read_text())
 
@@ -213,20 +213,6 @@ def measured(bench: Bench, image: Path, ref: Path, seconds: float, spp: int) -> 
             "mean": m["mean_a"], "reference_mean": m["mean_b"]}
 
 
-def pt_equal_time_args(target_seconds: float, bench: Bench) -> tuple[list, dict]:
-    """pt's budget for `target_seconds` of rendering: `--time` if pt has it, else calibrated spp."""
-    if PT_HAS_TIME_OPTION:
-        return ["--time", f"{target_seconds:.3f}"], {"mode": "time", "seconds": target_seconds}
-    a = bench.args
-    if not hasattr(bench, "pt_seconds_per_spp"):
-        calib = bench.pt_render(bench.out / "pt-calibration.exr", ["--spp", a.calib_spp], seed=999)
-        bench.pt_seconds_per_spp = calib["seconds"] / a.calib_spp
-        log(f"pt calibration: {a.calib_spp} spp in {calib['seconds']:.3f} s")
-    spp = max(1, round(target_seconds / bench.pt_seconds_per_spp))
-    return ["--spp", spp], {"mode": "calibrated spp", "calibration_spp": a.calib_spp,
-                            "seconds_per_spp": bench.pt_seconds_per_spp, "spp": spp}
-
-
 def run_bench(bench: Bench) -> dict:
     """`--repeat` rounds, each rendering every configuration once (Mitsuba llvm independent
     first, pt last), so that load from elsewhere on the machine hits all of them alike."""
@@ -236,8 +222,7 @@ def run_bench(bench: Bench) -> dict:
     if BASELINE not in configs:
         sys.exit("the benchmark needs Mitsuba llvm_ad_rgb independent: it sets the time and the ratios")
     configs.sort(key=lambda c: c != BASELINE)
-    runs = {c: [] for c in configs + ["pt"]}
-    budgets = []
+    runs = {c: [] for c in configs + a.pt_variants}
     for r in range(a.repeat):
         for variant, sampler in configs:
             tag = f"mitsuba-{variant}-{sampler}-{a.spp}spp-round{r}"
@@ -251,18 +236,19 @@ def run_bench(bench: Bench) -> dict:
             runs[(variant, sampler)].append(m)
         # Equal time: the median of Mitsuba llvm independent's seconds so far.
         target = statistics.median(x["seconds"] for x in runs[BASELINE])
-        budget, info = pt_equal_time_args(target, bench)
-        budgets.append(info)
-        log(f"round {r + 1}/{a.repeat}: pt {' '.join(map(str, budget))} (equal time: {target:.3f} s)")
-        image = bench.out / f"pt-equal-time-round{r}.exr"
-        st = bench.pt_render(image, budget, seed=1 + r)
-        runs["pt"].append(measured(bench, image, ref, st["seconds"], st["spp"]))
+        for v, variant in enumerate(a.pt_variants):
+            log(f"round {r + 1}/{a.repeat}: pt {variant} --time {target:.3f}")
+            image = bench.out / f"pt-{v}-equal-time-round{r}.exr"
+            st = bench.pt_render(image, ["--time", f"{target:.3f}"], seed=1 + r, variant=variant)
+            runs[variant].append(measured(bench, image, ref, st["seconds"], st["spp"]))
     rows = [bench.row(f"Mitsuba {v}", s, runs[(v, s)]) for v, s in configs]
-    rows.append(bench.row("pt iterative-pt", "independent (PCG32)", runs["pt"]))
+    for variant in a.pt_variants:
+        stage, *options = variant.split()
+        rows.append(bench.row(f"pt {stage}", " ".join(options) or "default", runs[variant]))
     base = rows[0]["efficiency"]
     for row in rows:
         row["efficiency_ratio"] = row["efficiency"] / base
-    return {"reference": str(ref), "pt_budget": budgets, "rows": rows}
+    return {"reference": str(ref), "rows": rows}
 
 
 def fmt(x: float) -> str:
@@ -285,7 +271,7 @@ def table(result: dict, a) -> str:
         f"cornell {WIDTH}x{HEIGHT}, box filter, Mitsuba max_depth {MITSUBA_MAX_DEPTH} = pt --max-depth {PT_MAX_DEPTH}, "
         f"{a.threads} threads; medians of {a.repeat} runs; reference: {Path(result['reference']).name} "
         f"(Mitsuba llvm_ad_rgb independent); pt at equal time to Mitsuba llvm independent "
-        f"({result['pt_budget'][-1]['mode']})."
+        f"(`--time`); times on the {a.clock} clock."
     )
     jit = [r.get("jit_compile_ms", 0) for row in result["rows"] for r in row["runs"]]
     lines.append(
@@ -441,11 +427,15 @@ def main() -> None:
     p.add_argument("--ref-spp", type=int, default=8192, help="the reference's spp (8192)")
     p.add_argument("--ref-pass-spp", type=int, default=1024, help="the reference renders in passes of at most this (1024)")
     p.add_argument("--threads", type=int, default=2, help="threads of both renderers (2)")
-    p.add_argument("--calib-spp", type=int, default=8, help="spp of pt's calibration run (8)")
+    p.add_argument("--clock", choices=["wall", "cpu"], default="wall",
+                   help="wall: wall-clock seconds; cpu: each process's CPU seconds over its threads, "
+                        "fair on a machine other work loads (wall)")
+    p.add_argument("--pt-variants", nargs="+", default=PT_VARIANTS, metavar="'STAGE [OPTIONS]'",
+                   help=f"pt's rows, each a stage and its options (default: {PT_VARIANTS})")
     p.add_argument("--variants", nargs="+", default=VARIANTS, choices=VARIANTS)
     p.add_argument("--samplers", nargs="+", default=SAMPLERS, choices=SAMPLERS)
     p.add_argument("--rr-depth", type=int, default=None,
-                   help="Mitsuba's rr_depth (its default 5 if not given; pt has no Russian roulette)")
+                   help="Mitsuba's rr_depth (its default 5 if not given)")
     p.add_argument("--check-scene", action="store_true",
                    help="instead of the benchmark, check that pt's cornell matches Mitsuba's cornell_box()")
     p.add_argument("--check-pt-spp", type=int, default=1024, help="pt's spp in --check-scene (1024)")
@@ -492,6 +482,7 @@ def mitsuba_worker(argv: list) -> None:
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--rr-depth", type=int)
     p.add_argument("--warmup-spp", type=int, default=0)
+    p.add_argument("--clock", choices=["wall", "cpu"], default="wall")
     p.add_argument("--out-prefix", required=True)
     p.add_argument("--stats", required=True)
     a = p.parse_args(argv)
@@ -525,25 +516,27 @@ def mitsuba_worker(argv: list) -> None:
 
     def render(seed: int, spp: int = a.spp):
         """One image of a.spp spp (the mean of a.passes passes); seconds include everything
-        from the start of mi.render to the evaluated image, kernel launches included."""
+        from the start of mi.render to the evaluated image, kernel launches included: wall
+        seconds, or with --clock cpu the process's CPU seconds over its threads."""
+        clock = time.perf_counter if a.clock == "wall" else lambda: time.process_time() / a.threads
         if jit:
             dr.kernel_history()  # clear
-        t = time.perf_counter()
+        t = clock()
         acc = None
         for k in range(a.passes):
             img = mi.render(scene, spp=spp, seed=seed * a.passes + k)
             dr.eval(img)
             if a.passes > 1:  # kept for --check-scene's noise estimate; not timed
                 dr.sync_thread()
-                t_write = time.perf_counter()
+                t_write = clock()
                 write(img, f"{a.out_prefix}-r0-pass{k}.exr")
-                t += time.perf_counter() - t_write
+                t += clock() - t_write
             acc = img if acc is None else acc + img
         if a.passes > 1:
             acc = acc / a.passes
         dr.eval(acc)
         dr.sync_thread()
-        seconds = time.perf_counter() - t
+        seconds = clock() - t
         info = {"seconds": seconds}
         if jit:
             h = dr.kernel_history()
