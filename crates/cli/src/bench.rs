@@ -3,6 +3,7 @@
 //! efficiency `1 / (MSE x seconds)`.
 
 use crate::error::{CliError, usage};
+use crate::frame::FrameArgs;
 use crate::plot::{LogLogPlot, Series};
 use crate::reference::{self, REFERENCE_SEED, REFERENCE_STAGE};
 use crate::render_cmd::ClockArg;
@@ -48,18 +49,12 @@ pub struct BenchArgs {
     /// Runs per variant (seeds `seed`, `seed + 1`, ...); the table shows medians.
     #[arg(long, default_value_t = 1)]
     pub repeat: u32,
-    /// Image width in pixels (default: the scene's).
-    #[arg(long)]
-    pub width: Option<u32>,
-    /// Image height in pixels (default: the scene's).
-    #[arg(long)]
-    pub height: Option<u32>,
+    /// Image size and worker threads.
+    #[command(flatten)]
+    pub frame: FrameArgs,
     /// Seed of the first run.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Worker threads (default: one per core).
-    #[arg(long, default_value_t = 0)]
-    pub threads: usize,
     /// Write the rows as JSON to this file.
     #[arg(long)]
     pub json: Option<PathBuf>,
@@ -152,10 +147,7 @@ pub fn median(values: &mut [f64]) -> f64 {
 pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     let scene = crate::scenes::load(&args.scene)?;
     let d = scene.defaults;
-    let (width, height) = (
-        args.width.unwrap_or(d.width),
-        args.height.unwrap_or(d.height),
-    );
+    let (width, height) = args.frame.size(&d);
     let budget = match (args.spp, args.time) {
         (Some(spp), _) if spp > 0 => Budget::Spp(spp),
         (None, Some(t)) if t.is_finite() && t > 0.0 => Budget::Time(t),
@@ -169,9 +161,8 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     if width == 0 || height == 0 || args.repeat == 0 {
         return Err(usage("--width, --height and --repeat must be at least 1"));
     }
-    let from_scene = args.width.is_none() && args.height.is_none();
-    crate::limits::check_image(width, height, 1, from_scene)?;
-    crate::limits::check_threads(args.threads)?;
+    crate::limits::check_image(width, height, 1, args.frame.size_from_scene())?;
+    crate::limits::check_threads(args.frame.threads)?;
     let variants = parse_variants_with(&args.variants, &scene, &args.sampling)?;
     let reference = match &args.reference {
         Some(path) => {
@@ -188,7 +179,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             &variants,
             &scene,
             (width, height, args.reference_spp),
-            args.threads,
+            args.frame.threads,
         )?,
     };
     let plan = Plan {
@@ -197,7 +188,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
         height,
         seed: args.seed,
         repeat: args.repeat,
-        threads: args.threads,
+        threads: args.frame.threads,
         points: args.plot.is_some(),
         clock: args.clock.into(),
     };

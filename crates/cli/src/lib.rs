@@ -10,6 +10,7 @@ pub mod bench;
 pub mod compare;
 pub mod error;
 pub mod figures;
+pub mod frame;
 pub mod limits;
 pub mod merge;
 pub mod options;

@@ -8,6 +8,7 @@
 //! measurements can take the reference's own noise off.
 
 use crate::error::{CliError, usage};
+use crate::frame::FrameArgs;
 use crate::report::{advance, progress_bar};
 use crate::stages;
 use clap::Args;
@@ -38,18 +39,12 @@ pub struct ReferenceArgs {
     /// Samples per pixel.
     #[arg(long, default_value_t = 4096)]
     pub spp: u32,
-    /// Image width in pixels (default: the scene's).
-    #[arg(long)]
-    pub width: Option<u32>,
-    /// Image height in pixels (default: the scene's).
-    #[arg(long)]
-    pub height: Option<u32>,
+    /// Image size and worker threads.
+    #[command(flatten)]
+    pub frame: FrameArgs,
     /// Seed of the random streams.
     #[arg(long, default_value_t = REFERENCE_SEED)]
     pub seed: u64,
-    /// Worker threads (default: one per core).
-    #[arg(long, default_value_t = 0)]
-    pub threads: usize,
     /// Output EXR (mean, variance of the mean and sample count per pixel).
     #[arg(long)]
     pub out: PathBuf,
@@ -209,16 +204,13 @@ pub fn run(args: &ReferenceArgs, given: &[(String, String)]) -> Result<(), CliEr
     }
     let scene = crate::scenes::load(&args.scene)?;
     let d = scene.defaults;
+    let (width, height) = args.frame.size(&d);
     let settings = RenderSettings {
         seed: args.seed,
-        threads: args.threads,
-        ..RenderSettings::new(
-            args.width.unwrap_or(d.width),
-            args.height.unwrap_or(d.height),
-            args.spp,
-        )
+        threads: args.frame.threads,
+        ..RenderSettings::new(width, height, args.spp)
     };
-    let from_scene = args.width.is_none() && args.height.is_none();
+    let from_scene = args.frame.size_from_scene();
     crate::limits::check_image(settings.width, settings.height, settings.spp, from_scene)?;
     crate::limits::check_threads(settings.threads)?;
     crate::limits::check_writable(&args.out, "--out")?;

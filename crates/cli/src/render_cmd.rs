@@ -1,6 +1,7 @@
 //! `pt render`: one image with one stage.
 
 use crate::error::{CliError, usage};
+use crate::frame::FrameArgs;
 use crate::limits;
 use crate::part;
 use crate::report::{Stats, advance, progress_bar};
@@ -34,18 +35,12 @@ pub struct RenderArgs {
     /// pixel; at most --spp if given).
     #[arg(long)]
     pub time: Option<f64>,
-    /// Image width in pixels (default: the scene's).
-    #[arg(long)]
-    pub width: Option<u32>,
-    /// Image height in pixels (default: the scene's).
-    #[arg(long)]
-    pub height: Option<u32>,
+    /// Image size and worker threads.
+    #[command(flatten)]
+    pub frame: FrameArgs,
     /// Seed of the random streams.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Worker threads (default: one per core).
-    #[arg(long, default_value_t = 0)]
-    pub threads: usize,
     /// Output image: .png (sRGB, tone-mapped by --exposure), .exr or .pfm (linear).
     /// Default: out/<scene>-<stage>.png.
     #[arg(long)]
@@ -102,24 +97,29 @@ pub fn run(args: &RenderArgs, given: &[(String, String)]) -> Result<(), CliError
     };
     let scene = scenes::load_with(&args.scene, &args.param)?;
     let d = scene.defaults;
+    let (width, height) = args.frame.size(&d);
     let settings = RenderSettings {
-        width: args.width.unwrap_or(d.width),
-        height: args.height.unwrap_or(d.height),
+        width,
+        height,
         spp: match (args.spp, args.time) {
             (Some(spp), _) => spp,
             (None, Some(_)) => u32::MAX,
             (None, None) => d.spp,
         },
         seed: args.seed,
-        threads: args.threads,
+        threads: args.frame.threads,
         time_limit: args.time,
         clock: args.clock.into(),
         sample_range: args.sample_range,
         ..RenderSettings::new(1, 1, 1)
     };
     let settings = args.sampling.apply(settings)?;
-    let from_scene = args.width.is_none() && args.height.is_none();
-    limits::check_image(settings.width, settings.height, settings.spp, from_scene)?;
+    limits::check_image(
+        settings.width,
+        settings.height,
+        settings.spp,
+        args.frame.size_from_scene(),
+    )?;
     limits::check_threads(settings.threads)?;
     if let Some(t) = args.time.filter(|t| !(t.is_finite() && *t > 0.0)) {
         return Err(usage(format!(
