@@ -49,22 +49,33 @@ exercise-glossy:
     mkdir -p out/exercises
     for s in bsdf light-solid-angle mis; do cargo run --release -q -- render --stage mc-estimator --scene glossy-lights --spp 16 --strategy $s --out out/exercises/glossy-lights-$s.png || exit 1; done
 
-# The lectures as a book in out/book/ (mdBook; installed if missing): chapters lectures/*.md as SUMMARY.md lists them, with the figures `just figures STAGE` wrote into out/STAGE/.  (cargo install mdbook --locked; mdbook build)
+# The lectures as a book in out/book/ (mdBook 0.5, `cargo install mdbook --locked`): chapters lectures/*.md as SUMMARY.md lists them, with the figures `just figures STAGE` wrote into out/STAGE/.  (mdbook build, after copying the lectures and their figures into target/book-src/)
 book:
     #!/usr/bin/env bash
     set -euo pipefail
-    command -v mdbook > /dev/null || cargo install mdbook --locked
-    shopt -s nullglob
+    if ! command -v mdbook > /dev/null; then
+        echo "just book: mdbook is not installed. Get it with 'cargo install mdbook --locked' (the book is built with mdBook 0.5), then run 'just book' again." >&2
+        exit 1
+    fi
     rm -rf target/book-src
-    mkdir -p target/book-src/figures
+    mkdir -p target/book-src
     cp lectures/*.md target/book-src/
+    # The lectures link their figures as ../out/STAGE/NAME.png; the book has them in figures/.
     sed -i 's#](\.\./out/#](figures/#g' target/book-src/*.md
-    for d in out/*/; do
-        case "$d" in out/book/) continue ;; esac
-        mkdir -p "target/book-src/figures/$(basename "$d")"
-        find "$d" -maxdepth 1 -name '*.png' -exec cp {} "target/book-src/figures/$(basename "$d")/" \;
+    missing=()
+    for figure in $(grep -oh '](\.\./out/[^)]*\.png)' lectures/*.md | sed 's#^](\.\./out/##; s#)$##' | sort -u); do
+        if [ -f "out/$figure" ]; then
+            mkdir -p "target/book-src/figures/$(dirname "$figure")"
+            cp "out/$figure" "target/book-src/figures/$figure"
+        else
+            missing+=("${figure%%/*}")
+        fi
     done
     mdbook build
+    if [ ${#missing[@]} -gt 0 ]; then
+        stages=$(printf '%s\n' "${missing[@]}" | sort | uniq -c | awk '{ printf " %s (%d)", $2, $1 }')
+        echo "just book: figures not yet made, shown as broken images:$stages; 'just figures STAGE' (or 'just figures STAGE --quick') makes them" >&2
+    fi
     echo "the book: out/book/index.html"
 
 # The whole test suite, as CI runs it.  (cargo test --workspace)
