@@ -80,3 +80,86 @@ fn the_book_lists_every_lecture() {
         "the book goes to out/book"
     );
 }
+
+/// The lectures' TeX, between `\\[` and `\\]` (display) or `\\(` and `\\)` (inline), reaches
+/// MathJax as written: markdown (mdBook's and any viewer's) would take a backslash before
+/// punctuation as an escape, `*` or `}_` pairs as emphasis and a blank line as the end of the
+/// paragraph, so an equation writes `\\\\` for a line break, `\\{` for a brace and `}\_` for a
+/// subscript after a brace (README.md, "Lectures and exercises").
+#[test]
+fn the_equations_survive_markdown() {
+    let root = student::workspace_root();
+    let files = student::tree_files(&root).expect("the workspace can be listed");
+    let mut problems = Vec::new();
+    let mut equations = 0;
+    for path in files.iter().filter(|p| student::is_lecture(p)) {
+        let text = std::fs::read_to_string(root.join(path)).expect("lecture is readable");
+        // Fenced code blocks are code, not TeX.
+        let mut fenced = false;
+        let prose: String = text
+            .lines()
+            .map(|line| {
+                if line.trim_start().starts_with("```") {
+                    fenced = !fenced;
+                    return "";
+                }
+                if fenced { "" } else { line }
+            })
+            .collect::<Vec<_>>()
+            .join("\n");
+        for (open, close) in [("\\\\[", "\\\\]"), ("\\\\(", "\\\\)")] {
+            let mut rest = prose.as_str();
+            while let Some(start) = rest.find(open) {
+                let after = &rest[start + open.len()..];
+                let line = prose[..prose.len() - rest.len() + start].lines().count();
+                let at = format!("{}:{line}", path.display());
+                let Some(end) = after.find(close) else {
+                    problems.push(format!("{at}: {open} is never closed by {close}"));
+                    break;
+                };
+                problems.extend(
+                    tex_problems(&after[..end])
+                        .into_iter()
+                        .map(|p| format!("{at}: {p}")),
+                );
+                equations += 1;
+                rest = &after[end + close.len()..];
+            }
+        }
+    }
+    assert!(
+        problems.is_empty(),
+        "equations that markdown would change:\n{}",
+        problems.join("\n")
+    );
+    assert!(equations > 20, "only {equations} equations found");
+}
+
+/// What markdown would change in the TeX `tex` (the text between the delimiters).
+fn tex_problems(tex: &str) -> Vec<String> {
+    let mut found = Vec::new();
+    if tex.contains("\n\n") {
+        found.push("a blank line ends the paragraph, and the equation with it".to_string());
+    }
+    if tex.contains('*') {
+        found.push("`*` may become emphasis: write \\ast or \\times".to_string());
+    }
+    if tex.contains("}_") {
+        found.push("`}_` may open emphasis: write `}\\_`".to_string());
+    }
+    let mut chars = tex.chars().peekable();
+    while let Some(c) = chars.next() {
+        if c != '\\' {
+            continue;
+        }
+        match chars.next() {
+            // `\\` is one backslash after markdown, `\_` a plain underscore.
+            Some('\\') | Some('_') => {}
+            Some(p) if p.is_ascii_punctuation() => {
+                found.push(format!("markdown reads `\\{p}` as `{p}`: write `\\\\{p}`"))
+            }
+            _ => {}
+        }
+    }
+    found
+}
