@@ -2,6 +2,7 @@
 
 use crate::bench;
 use crate::error::CliError;
+use crate::figures::russian_roulette::{self, RULES, SceneBench};
 use crate::merge;
 use crate::part::{Header, Part};
 use crate::report::{Stats, advance, progress_bar};
@@ -135,9 +136,19 @@ pub fn run(args: &TourArgs) -> Result<(), CliError> {
         "\nThe path tracers on cornell at equal time:\n{}",
         bench::table_md(&bench)
     );
+    // Lecture 5's table as `pt figures russian-roulette` measures it, at a small budget and
+    // without the shorter runs of its plots.
+    let roulette = russian_roulette::bench(&russian_roulette::TOUR, args.threads, false)?;
+    for scene in &roulette {
+        println!(
+            "\nLecture 5's bench, the roulette rules on {} at equal time:\n{}",
+            scene.name,
+            bench::table_md(&scene.measured.rows)
+        );
+    }
     let split = split_render(args)?;
     let index = args.out_dir.join("index.html");
-    write_atomically(&index, html(&rows, &bench, &split).as_bytes())?;
+    write_atomically(&index, html(&rows, &bench, &roulette, &split).as_bytes())?;
     println!("wrote {} images and {}", rows.len(), index.display());
     Ok(())
 }
@@ -225,37 +236,86 @@ fn lecture_link(stage: &str) -> Option<String> {
     ))
 }
 
-/// The bench rows' efficiency as an SVG bar chart, bars relative to the best.
-fn efficiency_chart(bench: &[bench::Row]) -> String {
-    let best = bench.iter().map(|r| r.efficiency).fold(0.0f64, f64::max);
-    let (bar_height, label_width, bar_width) = (22, 380, 300);
+/// Efficiencies as an SVG bar chart, one labelled bar each, their lengths relative to the
+/// largest.
+fn efficiency_chart(bars: &[(String, f64)]) -> String {
+    let best = bars
+        .iter()
+        .map(|(_, e)| *e)
+        .filter(|e| e.is_finite())
+        .fold(0.0f64, f64::max);
+    let (bar_height, label_width, bar_width) = (22, 160, 300);
     let mut s = format!(
         "<svg width=\"{}\" height=\"{}\" role=\"img\" aria-label=\"efficiency per variant\">\n",
         label_width + bar_width + 120,
-        bar_height * bench.len().max(1)
+        bar_height * bars.len().max(1)
     );
-    for (i, r) in bench.iter().enumerate() {
+    for (i, (label, efficiency)) in bars.iter().enumerate() {
         let y = i * bar_height;
-        let w = if best > 0.0 && r.efficiency.is_finite() {
-            (r.efficiency / best * bar_width as f64).round() as usize
+        let w = if best > 0.0 && efficiency.is_finite() {
+            (efficiency / best * bar_width as f64).round() as usize
         } else {
             0
         };
         let _ = writeln!(
             s,
-            "<text x=\"0\" y=\"{}\" fill=\"#ddd\" font-size=\"12\">{}</text>\
+            "<text x=\"0\" y=\"{}\" fill=\"#ddd\" font-size=\"12\">{label}</text>\
              <rect x=\"{label_width}\" y=\"{}\" width=\"{w}\" height=\"{}\" fill=\"#6a9fd4\"/>\
              <text x=\"{}\" y=\"{}\" fill=\"#ddd\" font-size=\"12\">{}</text>",
             y + 15,
-            r.variant,
             y + 3,
             bar_height - 6,
             label_width + w + 6,
             y + 15,
-            bench::significant(r.efficiency)
+            bench::significant(*efficiency)
         );
     }
     s.push_str("</svg>\n");
+    s
+}
+
+/// Lecture 5's bench: per scene, the rules' table and their efficiency as a chart.
+fn roulette_section(roulette: &[SceneBench]) -> String {
+    let seconds = roulette.first().map_or(0.0, |b| b.seconds);
+    let mut s = format!(
+        "<h2>Lecture 5's bench: the roulette rules at equal time</h2>\n<p>Every <code>--rr</code> \
+         rule of stage 5 at <code>--max-depth {}</code> for {seconds} CPU seconds per worker \
+         thread on small images: the bench of lecture 5's table (<code>pt figures \
+         russian-roulette</code>, which gives each rule {} s on larger images) at the tour's \
+         budget; efficiency is 1 / (MSE x seconds), higher is better.</p>\n",
+        russian_roulette::MAX_DEPTH,
+        russian_roulette::FULL.seconds
+    );
+    s.push_str(&lecture_link("russian-roulette").unwrap_or_default());
+    for scene in roulette {
+        let rows = &scene.measured.rows;
+        let _ = writeln!(
+            s,
+            "<h3>{} ({}x{}), against {}</h3>\n<table><tr><th>--rr</th><th>rule</th><th>spp</th>\
+             <th>seconds</th><th>MSE</th><th>efficiency</th><th>vs none</th></tr>",
+            scene.name, scene.width, scene.height, scene.against
+        );
+        let first = rows.first().map_or(1.0, |r| r.efficiency);
+        for (r, (rule, meaning)) in rows.iter().zip(RULES) {
+            let _ = writeln!(
+                s,
+                "<tr><td>{rule}</td><td style=\"text-align:left;white-space:normal\">{meaning}</td><td>{}</td>\
+                 <td>{:.3}</td><td>{:.4e}</td><td>{}</td><td>{:.2}</td></tr>",
+                r.spp,
+                r.seconds,
+                r.mse,
+                bench::significant(r.efficiency),
+                r.efficiency / first
+            );
+        }
+        s.push_str("</table>\n");
+        let bars: Vec<(String, f64)> = rows
+            .iter()
+            .zip(RULES)
+            .map(|(r, (rule, _))| (format!("--rr {rule}"), r.efficiency))
+            .collect();
+        s.push_str(&efficiency_chart(&bars));
+    }
     s
 }
 
@@ -272,13 +332,13 @@ fn print_table(rows: &[Row]) {
     }
 }
 
-fn html(rows: &[Row], bench: &[bench::Row], split: &str) -> String {
+fn html(rows: &[Row], bench: &[bench::Row], roulette: &[SceneBench], split: &str) -> String {
     let mut s = String::from(
         "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>pt tour</title>\n<style>\
          body{font-family:sans-serif;background:#222;color:#ddd;margin:2em}\
          figure{display:inline-block;margin:0.5em;vertical-align:top;max-width:240px}\
          img{image-rendering:pixelated;width:240px}figcaption{font-size:0.8em}\
-         table{border-collapse:collapse}td,th{padding:0.2em 0.6em;text-align:right}</style></head><body>\n\
+         table{border-collapse:collapse}td,th{padding:0.2em 0.6em;text-align:right;white-space:nowrap}</style></head><body>\n\
          <h1>pt tour</h1>\n",
     );
     let mut current = "";
@@ -298,6 +358,7 @@ fn html(rows: &[Row], bench: &[bench::Row], split: &str) -> String {
             r.file, r.file, r.scene, r.technique, r.scene, r.technique, r.stats
         );
     }
+    s.push_str(&roulette_section(roulette));
     s.push_str(
         "<h2>The path tracers on cornell at equal time</h2>\n<p>0.5 CPU seconds per worker \
          thread each, max depth 8, against a cached reference (<code>pt bench</code>; \
@@ -316,8 +377,7 @@ fn html(rows: &[Row], bench: &[bench::Row], split: &str) -> String {
             bench::significant(r.efficiency)
         );
     }
-    s.push_str("</table>\n<h3>Efficiency (higher is better)</h3>\n");
-    s.push_str(&efficiency_chart(bench));
+    s.push_str("</table>\n");
     let (stage, scene, spp) = SPLIT;
     let _ = writeln!(
         s,
@@ -336,8 +396,9 @@ fn html(rows: &[Row], bench: &[bench::Row], split: &str) -> String {
 mod tests {
     use super::*;
 
-    /// The gallery opens each image at full size, names each stage's lecture, charts the
-    /// bench rows and shows the merged image of the split render.
+    /// The gallery opens each image at full size, names each stage's lecture, tabulates and
+    /// charts lecture 5's bench of the roulette rules and shows the merged image of the split
+    /// render.
     #[test]
     fn the_gallery_links_images_lectures_and_the_merged_image() {
         let rows = [Row {
@@ -349,8 +410,8 @@ mod tests {
             seconds: 1.0,
             samples_per_second: 1.0,
         }];
-        let bench = [bench::Row {
-            variant: "iterative-pt --sampling mis".into(),
+        let row = |variant: &str, efficiency: f64| bench::Row {
+            variant: variant.into(),
             spp: 4,
             mean_spp: 4.0,
             seconds: 0.5,
@@ -360,15 +421,39 @@ mod tests {
             rays_per_second: 1.0,
             mse: 1.0,
             relmse: 1.0,
-            efficiency: 2.0,
-            efficiency_relmse: 2.0,
+            efficiency,
+            efficiency_relmse: efficiency,
             details: Default::default(),
+        };
+        let bench = [row("iterative-pt --sampling mis", 2.0)];
+        let roulette = [SceneBench {
+            name: "cornell",
+            width: 32,
+            height: 32,
+            seconds: 0.05,
+            against: "a reference".into(),
+            measured: bench::Measured {
+                rows: RULES
+                    .iter()
+                    .enumerate()
+                    .map(|(i, (rule, _))| row(&format!("russian-roulette --rr {rule}"), i as f64))
+                    .collect(),
+                series: Vec::new(),
+                images: Vec::new(),
+            },
         }];
-        let page = html(&rows, &bench, "split/cornell-merged.png");
+        let page = html(&rows, &bench, &roulette, "split/cornell-merged.png");
         assert!(page.contains("<a href=\"iterative-pt/cornell-pt-mis.png\"><img"));
         assert!(page.contains("a summary"));
         assert!(page.contains("href=\"book/04-iterative-pt.html\""));
-        assert!(page.contains("<svg") && page.contains("width=\"300\""));
+        assert!(page.contains("<h3>cornell (32x32), against a reference</h3>"));
+        assert!(page.contains(
+            "<td>fixed:0.9</td><td style=\"text-align:left;white-space:normal\">terminate 90%</td>"
+        ));
+        // One bar per rule, the most efficient (the last) the full 300 pixels long.
+        assert!(page.contains("<svg") && page.contains(">--rr mitsuba</text>"));
+        assert_eq!(page.matches("<rect ").count(), RULES.len());
+        assert!(page.contains("width=\"300\""));
         assert!(page.contains("<a href=\"split/cornell-merged.png\">"));
     }
 }

@@ -53,29 +53,73 @@ fn closed_furnace() -> f64 {
     (1.0 - a.powi(MAX_DEPTH as i32 + 1)) / (1.0 - a)
 }
 
-/// How much work the figures take.
-struct Effort {
+/// How much work the bench takes.
+pub struct Effort {
     /// Seconds per rule and scene.
-    seconds: f64,
+    pub seconds: f64,
     /// Samples per pixel of each scene's reference.
-    reference_spp: u32,
+    pub reference_spp: u32,
     /// Image width divisor against [`SCENES`] (1: full size).
-    shrink: u32,
+    pub shrink: u32,
 }
 
 /// About ten minutes on two cores (the references are cached after the first run).
-const FULL: Effort = Effort {
+pub const FULL: Effort = Effort {
     seconds: 4.0,
     reference_spp: 4096,
     shrink: 1,
 };
 
-/// A few seconds: for tests and the tour.
-const QUICK: Effort = Effort {
+/// A few seconds: for tests (`--quick`). Its references are too noisy to tell the rules
+/// apart, so most errors come out as 0 once the references' noise is taken off.
+pub const QUICK: Effort = Effort {
     seconds: 0.05,
     reference_spp: 16,
     shrink: 4,
 };
+
+/// The tour's gallery: small images for a tenth of a second per rule, against references
+/// good enough to rank the rules (a few seconds once, then cached).
+pub const TOUR: Effort = Effort {
+    seconds: 0.1,
+    reference_spp: 4096,
+    shrink: 4,
+};
+
+/// Stage 5's bench on one scene of [`SCENES`]: every rule of [`RULES`] for the same time.
+pub struct SceneBench {
+    /// The scene as the command line names it (`furnace-closed:albedo=0.9`).
+    pub name: &'static str,
+    /// Image width.
+    pub width: u32,
+    /// Image height.
+    pub height: u32,
+    /// Seconds per rule, on the bench's clock (CPU seconds per worker thread).
+    pub seconds: f64,
+    /// What the errors are measured against: the closed form or the cached reference.
+    pub against: String,
+    /// The rules' rows (in [`RULES`] order), their error curves and their images.
+    pub measured: Measured,
+}
+
+/// The bench of the lecture's table: every rule on every scene of [`SCENES`] for the same
+/// time, at the budget `b`, on `threads` worker threads (0: one per core); with `points`,
+/// also at 1/8, 1/4 and 1/2 of the time, for the plots.
+pub fn bench(b: &Effort, threads: usize, points: bool) -> Result<Vec<SceneBench>, CliError> {
+    SCENES
+        .iter()
+        .map(|&(name, width, exact)| {
+            bench_scene(
+                b,
+                name,
+                width / b.shrink,
+                exact.map(|f| f()),
+                threads,
+                points,
+            )
+        })
+        .collect()
+}
 
 /// Writes every figure and `table.md` into `dir`, at the quick budget if `quick`.
 pub fn run(dir: &Path, quick: bool) -> Result<(), CliError> {
@@ -96,15 +140,8 @@ pub fn run(dir: &Path, quick: bool) -> Result<(), CliError> {
         budget.reference_spp,
         crate::reference::REFERENCE_SEED,
     );
-    for (name, width, exact) in SCENES {
-        let exact = exact.map(|f| f());
-        table.push_str(&scene_figures(
-            dir,
-            budget,
-            name,
-            width / budget.shrink,
-            exact,
-        )?);
+    for scene in bench(budget, 0, true)? {
+        table.push_str(&scene_figures(dir, scene)?);
     }
     write_atomically(&dir.join("table.md"), table.as_bytes())?;
     print!("{table}");
@@ -112,15 +149,16 @@ pub fn run(dir: &Path, quick: bool) -> Result<(), CliError> {
     Ok(())
 }
 
-/// The bench of every rule on one scene: its images, its plot and its table section; against
-/// the `exact` value of every pixel where it is known, else against a cached reference.
-fn scene_figures(
-    dir: &Path,
+/// Every rule on one scene, `width` pixels wide: against the `exact` value of every pixel
+/// where it is known, else against a cached reference.
+fn bench_scene(
     b: &Effort,
-    name: &str,
+    name: &'static str,
     width: u32,
     exact: Option<f64>,
-) -> Result<String, CliError> {
+    threads: usize,
+    points: bool,
+) -> Result<SceneBench, CliError> {
     let scene = crate::scenes::load(name)?;
     let d = scene.defaults;
     let height = (u64::from(d.height) * u64::from(width) / u64::from(d.width.max(1))).max(1);
@@ -135,7 +173,9 @@ fn scene_figures(
             Reference::exact(vec![value as f32; 3 * (width * height) as usize]),
             format!("its closed form, {value:.6} in every pixel"),
         ),
-        None => bench::default_reference(&variants, &scene, (width, height, b.reference_spp), 0)?,
+        None => {
+            bench::default_reference(&variants, &scene, (width, height, b.reference_spp), threads)?
+        }
     };
     let plan = Plan {
         budget: Budget::Time(b.seconds),
@@ -143,15 +183,34 @@ fn scene_figures(
         height,
         seed: 0,
         repeat: 1,
-        threads: 0,
-        points: true,
+        threads,
+        points,
         clock: Clock::Cpu,
     };
-    let Measured {
-        rows,
-        mut series,
-        images,
-    } = bench::measure_variants(&scene, &variants, &reference, &plan)?;
+    Ok(SceneBench {
+        name,
+        width,
+        height,
+        seconds: b.seconds,
+        against,
+        measured: bench::measure_variants(&scene, &variants, &reference, &plan)?,
+    })
+}
+
+/// One scene's images, plot and table section.
+fn scene_figures(dir: &Path, bench: SceneBench) -> Result<String, CliError> {
+    let SceneBench {
+        name,
+        width,
+        height,
+        against,
+        measured: Measured {
+            rows,
+            mut series,
+            images,
+        },
+        ..
+    } = bench;
     let file = name.split(':').next().unwrap_or(name);
     for ((rule, _), data) in RULES.iter().zip(images) {
         let rule = rule.replace(':', "-");
