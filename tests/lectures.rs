@@ -1,6 +1,8 @@
 //! The code in the lectures is the code in the crates: every `<!-- include: PATH#ANCHOR -->`
 //! block of `lectures/*.md` equals that anchor's region exactly, so prose and code cannot
 //! drift apart. To fix a failure after changing the code: `cargo run -p xtask -- lectures`.
+//! Also: the book's table of contents lists every lecture, and the lectures' TeX equations
+//! reach MathJax as written (no test needs mdbook).
 
 use std::path::Path;
 use xtask::{lectures, markers, student};
