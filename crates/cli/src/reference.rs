@@ -12,11 +12,11 @@ use crate::frame::FrameArgs;
 use crate::report::{advance, progress_bar};
 use crate::stages;
 use clap::Args;
-use pt_core::Scene;
 use pt_core::image_io::{Channels, Format, write_atomically};
 use pt_core::metrics::Reference;
 use pt_core::params::split_flags;
 use pt_core::render::RenderSettings;
+use pt_core::{SamplerKind, Scene};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -95,7 +95,7 @@ fn key(scene: &Scene, settings: &RenderSettings, stage: &str, params: &str) -> S
     let mut h = Fnv(0xcbf2_9ce4_8422_2325);
     let _ = write!(
         h,
-        "pt-reference v1|{scene:?}|{}x{}|{}|{}|{stage}|{params}",
+        "pt-reference v2|{scene:?}|{}x{}|{}|{}|{stage}|{params}",
         settings.width, settings.height, settings.spp, settings.seed
     );
     format!("{:016x}", h.0)
@@ -103,12 +103,24 @@ fn key(scene: &Scene, settings: &RenderSettings, stage: &str, params: &str) -> S
 
 /// The reference of `scene` with `settings` by `stage` with the `given` options: from the
 /// cache, or rendered (with a progress bar) and cached.
+///
+/// A reference samples independently and gives every pixel all its samples, whatever
+/// `settings` say of the sampler and adaptive sampling: the variance of the mean its EXR
+/// records, and that `pt bench` takes off the errors it measures, is the film's `s^2 / n`,
+/// which is the mean's variance for independent samples only (a low-discrepancy sampler's
+/// mean is more accurate than that, so its references would make errors look smaller than
+/// they are), and stopping pixels early biases the mean (docs/sampling.md).
 pub fn cached(
     scene: &Scene,
     settings: &RenderSettings,
     stage: &str,
     given: &[(String, String)],
 ) -> Result<Cached, CliError> {
+    let settings = &RenderSettings {
+        sampler: SamplerKind::Independent,
+        adaptive: None,
+        ..*settings
+    };
     let entry = stages::find(stage)?;
     let (mut technique, params) = entry
         .stage
