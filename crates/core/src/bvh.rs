@@ -1,16 +1,25 @@
-//! Bounding volume hierarchy: binned SAH build, flat node array, ordered traversal.
+//! Bounding volume hierarchy: binned SAH build of a binary tree, collapsed into a 4-wide
+//! tree whose four child boxes one traversal step tests together.
+//!
+//! A binary tree tests two boxes per step and visits about twice as many levels as a 4-wide
+//! one. The 4-wide node stores its children's boxes as structures of arrays, so the four slab
+//! tests run as one set of vector instructions (the compiler's, from plain loops over the
+//! lanes; no `unsafe`). On the meshes of `cargo bench -p pt-core --bench rays` (binary and
+//! 4-wide runs alternated, twice each, on a loaded 2-core machine) the 4-wide tree traced
+//! closest-hit rays 1.46x as fast on `mesh-1m` (1M triangles; 115 -> 79 ms for the ray set)
+//! and 1.5x on `sphere-mesh` (130k), any-hit rays 1.41x and 1.3x. Scenes of at most
+//! [`MAX_PRIMS`](crate::flat::MAX_PRIMS) primitives use no tree at all ([`crate::flat`]).
 
 use crate::aabb::Aabb;
 use crate::ray::{Ray, gamma};
 use glam::Vec3;
 use std::mem::MaybeUninit;
 
-/// One BVH node, 32 bytes.
+/// One node of the binary tree the build makes, 32 bytes.
 ///
 /// An interior node's first child is the next node in the array and its second child is at
 /// `offset`; a leaf holds `count > 0` primitives starting at `offset`.
 #[derive(Clone, Copy, Debug)]
-#[repr(C, align(32))]
 struct Node {
     min: Vec3,
     offset: u32,
@@ -18,14 +27,42 @@ struct Node {
     count: u32,
 }
 
+/// Children per node of the traversed tree.
+const WIDTH: usize = 4;
+
+/// One node of the traversed tree: up to four children, their boxes as structures of arrays.
+///
+/// Child `i` is an interior node at index `child[i]` when `count[i] == 0`, or a leaf of
+/// `count[i]` primitives starting at `child[i]`. An unused lane has the box `min = max =
+/// +inf`, which no ray enters (see [`slab4`]).
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
+struct Node4 {
+    min: [[f32; WIDTH]; 3],
+    max: [[f32; WIDTH]; 3],
+    child: [u32; WIDTH],
+    count: [u32; WIDTH],
+}
+
+impl Node4 {
+    /// A node with no children.
+    const EMPTY: Node4 = Node4 {
+        min: [[f32::INFINITY; WIDTH]; 3],
+        max: [[f32::INFINITY; WIDTH]; 3],
+        child: [0; WIDTH],
+        count: [0; WIDTH],
+    };
+}
+
 /// A bounding volume hierarchy over primitives given by their boxes.
 ///
 /// The primitives are identified by index in the order returned by [`Bvh::order`]: callers
 /// store their primitives in that order so leaves address contiguous ranges.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct Bvh {
-    nodes: Vec<Node>,
+    nodes: Vec<Node4>,
     order: Vec<u32>,
+    bounds: Aabb,
 }
 
 /// Number of SAH bins per axis.
@@ -34,8 +71,9 @@ const BINS: usize = 16;
 const MAX_LEAF: usize = 8;
 /// Relative cost of one box test against one primitive test.
 const TRAVERSAL_COST: f32 = 1.0;
-/// Traversal stack depth; a binned SAH tree over `2^32` primitives stays far below it.
-const STACK: usize = 64;
+/// Traversal stack depth: a step pushes at most three entries more than it pops, and a
+/// binned SAH tree over `2^32` primitives stays far below 40 levels of four.
+const STACK: usize = 128;
 
 struct BuildPrim {
     bounds: Aabb,
@@ -55,22 +93,27 @@ impl Bvh {
                 index: i as u32,
             })
             .collect();
-        let mut nodes = Vec::with_capacity(2 * prims.len().max(1));
         if prims.is_empty() {
-            nodes.push(Node {
-                min: Vec3::splat(f32::INFINITY),
-                offset: 0,
-                max: Vec3::splat(f32::NEG_INFINITY),
-                count: 0,
-            });
             return Bvh {
-                nodes,
+                nodes: vec![Node4::EMPTY],
                 order: Vec::new(),
+                bounds: Aabb::EMPTY,
             };
         }
-        build_node(&mut nodes, &mut prims, 0);
+        let mut binary = Vec::with_capacity(2 * prims.len());
+        build_node(&mut binary, &mut prims, 0);
+        let mut nodes = Vec::with_capacity(binary.len() / 2 + 1);
+        collapse(&binary, 0, &mut nodes);
         let order = prims.iter().map(|p| p.index).collect();
-        Bvh { nodes, order }
+        let root = &binary[0];
+        Bvh {
+            nodes,
+            order,
+            bounds: Aabb {
+                min: root.min,
+                max: root.max,
+            },
+        }
     }
 
     /// The primitive order of the leaves: `order()[k]` is the input index of the primitive
@@ -86,10 +129,7 @@ impl Bvh {
 
     /// Bounds of everything in the tree.
     pub fn bounds(&self) -> Aabb {
-        Aabb {
-            min: self.nodes[0].min,
-            max: self.nodes[0].max,
-        }
+        self.bounds
     }
 
     /// Visits, front to back, the primitives whose leaf boxes `ray` crosses before
@@ -111,21 +151,20 @@ impl Bvh {
             return false;
         }
         let rd = RayData::new(ray);
-        // Uninitialised: zeroing 512 bytes was a `memset` per ray, 2% of a Cornell-box render's
-        // instructions (callgrind).
-        let mut stack = [MaybeUninit::<(u32, f32)>::uninit(); STACK];
+        // Uninitialised: zeroing the stack was a `memset` per ray, 2% of a Cornell-box
+        // render's instructions (callgrind).
+        let mut stack = [MaybeUninit::<Entry>::uninit(); STACK];
         let mut sp = 0usize;
         let mut found = false;
-        let root = &self.nodes[0];
-        if slab(root, &rd, ray.t_max) == f32::INFINITY {
-            return false;
-        }
-        let mut current = 0usize;
+        let mut entry = Entry {
+            t: 0.0,
+            child: 0,
+            count: 0,
+        };
         loop {
-            let node = &self.nodes[current];
-            if node.count > 0 {
-                let first = node.offset as usize;
-                for k in first..first + node.count as usize {
+            if entry.count > 0 {
+                let first = entry.child as usize;
+                for k in first..first + entry.count as usize {
                     if test(k, ray) {
                         found = true;
                         if any_hit {
@@ -134,39 +173,116 @@ impl Bvh {
                     }
                 }
             } else {
-                let (a, b) = (current + 1, node.offset as usize);
-                let ta = slab(&self.nodes[a], &rd, ray.t_max);
-                let tb = slab(&self.nodes[b], &rd, ray.t_max);
-                let (near, t_near, far, t_far) = if ta <= tb {
-                    (a, ta, b, tb)
-                } else {
-                    (b, tb, a, ta)
+                let node = &self.nodes[entry.child as usize];
+                let t = slab4(node, &rd, ray.t_max);
+                // The children the ray enters, farthest first.
+                let mut hits = [(0.0f32, 0usize); WIDTH];
+                let mut n = 0;
+                for (lane, &t_lane) in t.iter().enumerate() {
+                    if t_lane != f32::INFINITY {
+                        let mut i = n;
+                        while i > 0 && hits[i - 1].0 < t_lane {
+                            hits[i] = hits[i - 1];
+                            i -= 1;
+                        }
+                        hits[i] = (t_lane, lane);
+                        n += 1;
+                    }
+                }
+                let child = |(t, lane): (f32, usize)| Entry {
+                    t,
+                    child: node.child[lane],
+                    count: node.count[lane],
                 };
-                if t_near != f32::INFINITY {
-                    if t_far != f32::INFINITY {
-                        stack[sp].write((far as u32, t_far));
+                if n > 0 {
+                    // Go on into the nearest; the others wait on the stack, nearest on top.
+                    for &hit in &hits[..n - 1] {
+                        stack[sp].write(child(hit));
                         sp += 1;
                     }
-                    current = near;
+                    entry = child(hits[n - 1]);
                     continue;
                 }
             }
-            // Pop the next node that can still hold a closer hit.
+            // Pop the next child that can still hold a closer hit.
             loop {
                 if sp == 0 {
                     return found;
                 }
                 sp -= 1;
-                // SAFETY: every entry below `sp` was written by the push above before `sp`
+                // SAFETY: every entry below `sp` was written by the pushes above before `sp`
                 // passed it.
-                let (n, t) = unsafe { stack[sp].assume_init() };
-                if t < ray.t_max {
-                    current = n as usize;
+                let e = unsafe { stack[sp].assume_init() };
+                if e.t < ray.t_max {
+                    entry = e;
                     break;
                 }
             }
         }
     }
+}
+
+/// A child waiting on the traversal stack, with the distance at which the ray enters it.
+#[derive(Clone, Copy)]
+struct Entry {
+    t: f32,
+    child: u32,
+    count: u32,
+}
+
+/// Collapses the binary subtree at `root` (an interior node, or the whole tree's root) into
+/// 4-wide nodes appended to `out`; returns the index of the node made for it.
+///
+/// The node's children are found by opening, while fewer than four, the interior child with
+/// the largest surface area (the one a ray is most likely to enter) into its two children.
+fn collapse(binary: &[Node], root: usize, out: &mut Vec<Node4>) -> u32 {
+    let children_of = |i: usize| [i + 1, binary[i].offset as usize];
+    let mut kids = [0usize; WIDTH];
+    let mut n = if binary[root].count > 0 {
+        kids[0] = root;
+        1
+    } else {
+        kids[..2].copy_from_slice(&children_of(root));
+        2
+    };
+    while n < WIDTH {
+        let area = |i: usize| {
+            let b = &binary[i];
+            Aabb {
+                min: b.min,
+                max: b.max,
+            }
+            .surface_area()
+        };
+        let Some(open) = (0..n)
+            .filter(|&k| binary[kids[k]].count == 0)
+            .max_by(|&a, &b| area(kids[a]).total_cmp(&area(kids[b])))
+        else {
+            break;
+        };
+        let [first, second] = children_of(kids[open]);
+        kids[open] = first;
+        kids[n] = second;
+        n += 1;
+    }
+    let index = out.len();
+    out.push(Node4::EMPTY);
+    for (lane, &k) in kids[..n].iter().enumerate() {
+        let b = &binary[k];
+        let (child, count) = if b.count > 0 {
+            (b.offset, b.count)
+        } else {
+            (collapse(binary, k, out), 0)
+        };
+        let node = &mut out[index];
+        for axis in 0..3 {
+            node.min[axis][lane] = b.min[axis];
+            node.max[axis][lane] = b.max[axis];
+        }
+        node.child[lane] = child;
+        node.count[lane] = count;
+    }
+    index as u32
 }
 
 /// What the slab test needs of a ray, computed once per traversal.
@@ -213,31 +329,43 @@ fn max_or_second(a: f32, b: f32) -> f32 {
     if a > b { a } else { b }
 }
 
-/// Entry distance of the ray into the node's box, or infinity if it misses before `t_max`.
+/// Entry distances of the ray into the node's four child boxes, infinity for a box it misses
+/// or enters only after `t_max`.
 ///
 /// A direction component of `±0` has reciprocal `+inf`; an origin exactly on that axis's
 /// `min` (`max`) plane then gives `t0 = 0 * inf = NaN` (`t1 = NaN`), and the other plane `+inf`
 /// (`-inf`). The operand order below turns the NaN into "no constraint": `near` is NaN or
 /// `-inf`, `far` is `+inf` or NaN, and the reductions, which keep their accumulator when the
 /// comparison fails, drop the NaNs. So a ray running inside a box face stays inside the
-/// closed box (`tests/bvh.rs` checks this for `d.x = ±0`).
+/// closed box (`tests/bvh.rs` checks this for `d.x = ±0`). An unused lane (`min = max =
+/// +inf`) gives `t_enter = +inf` along a positive (or zero) component and `t_exit = -inf`
+/// along a negative one: a miss either way.
+///
+/// Each lane computes what the binary tree's single-box test computed; the loops run over
+/// lanes innermost so that the compiler turns each line into one vector instruction.
 #[inline(always)]
-fn slab(node: &Node, rd: &RayData, t_max: f32) -> f32 {
-    let t0 = (node.min - rd.o) * rd.inv_d;
-    let t1 = (node.max - rd.o) * rd.inv_d;
-    let (mut t_enter, mut t_exit) = (0.0f32, f32::INFINITY);
+fn slab4(node: &Node4, rd: &RayData, t_max: f32) -> [f32; WIDTH] {
+    let mut t_enter = [0.0f32; WIDTH];
+    let mut t_exit = [f32::INFINITY; WIDTH];
     for axis in 0..3 {
-        let near = min_or_second(t1[axis], t0[axis]);
-        let far = max_or_second(t0[axis], t1[axis]);
-        t_enter = max_or_second(near, t_enter);
-        t_exit = min_or_second(far, t_exit);
+        let (o, inv) = (rd.o[axis], rd.inv_d[axis]);
+        for lane in 0..WIDTH {
+            let t0 = (node.min[axis][lane] - o) * inv;
+            let t1 = (node.max[axis][lane] - o) * inv;
+            let near = min_or_second(t1, t0);
+            let far = max_or_second(t0, t1);
+            t_enter[lane] = max_or_second(near, t_enter[lane]);
+            t_exit[lane] = min_or_second(far, t_exit[lane]);
+        }
     }
-    let t_enter = t_enter * ENTER_SHRINK;
-    if t_enter <= t_exit * EXIT_GROW && t_enter < t_max {
-        t_enter
-    } else {
-        f32::INFINITY
+    let mut out = [f32::INFINITY; WIDTH];
+    for lane in 0..WIDTH {
+        let enter = t_enter[lane] * ENTER_SHRINK;
+        if enter <= t_exit[lane] * EXIT_GROW && enter < t_max {
+            out[lane] = enter;
+        }
     }
+    out
 }
 
 fn build_node(nodes: &mut Vec<Node>, prims: &mut [BuildPrim], first: usize) -> usize {
