@@ -137,11 +137,20 @@ impl PixelSamples {
             },
             SamplerKind::Sobol => Generator::Sobol,
         };
+        // Sobol points draw no independent numbers: seeding PCG32 (a tenth of a path's
+        // sampling cost in callgrind) is left to the kinds that use it.
+        let rng = match self.kind {
+            SamplerKind::Sobol => Pcg32::new(0, 0),
+            SamplerKind::Independent | SamplerKind::Stratified => {
+                Pcg32::seed_from_u64(mix64(key ^ sample.wrapping_mul(0x8cb9_2ba7_2f3d_8dd7)))
+            }
+        };
         Sampler {
-            rng: Pcg32::seed_from_u64(mix64(key ^ sample.wrapping_mul(0x8cb9_2ba7_2f3d_8dd7))),
+            rng,
             generator,
             key,
             sample: sample as u32,
+            reversed_sample: (sample as u32).reverse_bits(),
             dimension: 0,
         }
     }
@@ -160,6 +169,9 @@ pub struct Sampler {
     /// Hash of (seed, pixel), from which each dimension's randomisation is derived.
     key: u64,
     sample: u32,
+    /// `sample` with its bits reversed: what the Sobol index scramble hashes (computed
+    /// once per sample rather than once per dimension).
+    reversed_sample: u32,
     /// Dimensions drawn so far.
     dimension: u32,
 }
@@ -200,22 +212,29 @@ pub fn sobol_0(i: u32) -> u32 {
 
 /// The `i`-th point of the second Sobol dimension, as 32 bits of a binary fraction: the XOR
 /// of the direction numbers `v_k` of the set bits `k` of `i`, with `v_0 = 2^31` and
-/// `v_{k+1} = v_k ^ (v_k >> 1)` (the rows of Pascal's triangle mod 2). The map is linear over
-/// GF(2), so it is evaluated a byte of `i` at a time from tables of the XORs.
+/// `v_{k+1} = v_k ^ (v_k >> 1)` (the rows of Pascal's triangle mod 2).
 #[inline]
 pub fn sobol_1(i: u32) -> u32 {
-    let t = &SOBOL_1_BYTES;
+    sobol_1_reversed(i).reverse_bits()
+}
+
+/// [`sobol_1`] with its bits reversed, the form the Owen scramble hashes. The map is linear
+/// over GF(2), and so is bit reversal: it is evaluated a byte of `i` at a time from tables
+/// of the XORs of the reversed direction numbers.
+#[inline]
+fn sobol_1_reversed(i: u32) -> u32 {
+    let t = &SOBOL_1_REVERSED_BYTES;
     t[0][(i & 0xff) as usize]
         ^ t[1][((i >> 8) & 0xff) as usize]
         ^ t[2][((i >> 16) & 0xff) as usize]
         ^ t[3][(i >> 24) as usize]
 }
 
-/// `SOBOL_1_BYTES[k][b]`: the XOR of the direction numbers `v_{8k + j}` of the set bits `j`
-/// of the byte `b`.
-static SOBOL_1_BYTES: [[u32; 256]; 4] = sobol_1_tables();
+/// `SOBOL_1_REVERSED_BYTES[k][b]`: the XOR of the reversed direction numbers
+/// `reverse(v_{8k + j})` of the set bits `j` of the byte `b`.
+static SOBOL_1_REVERSED_BYTES: [[u32; 256]; 4] = sobol_1_reversed_tables();
 
-const fn sobol_1_tables() -> [[u32; 256]; 4] {
+const fn sobol_1_reversed_tables() -> [[u32; 256]; 4] {
     let mut v = [0u32; 32];
     v[0] = 1 << 31;
     let mut k = 1;
@@ -232,7 +251,7 @@ const fn sobol_1_tables() -> [[u32; 256]; 4] {
             let mut j = 0;
             while j < 8 {
                 if b & (1 << j) != 0 {
-                    x ^= v[8 * byte + j];
+                    x ^= v[8 * byte + j].reverse_bits();
                 }
                 j += 1;
             }
@@ -251,13 +270,23 @@ const fn sobol_1_tables() -> [[u32; 256]; 4] {
 /// result are exactly uniform whatever `v` is.
 #[inline]
 pub fn owen_scramble(v: u32, seed: u32) -> u32 {
-    let mut v = v.reverse_bits();
-    v ^= v.wrapping_mul(0x3d20_adea);
-    v = v.wrapping_add(seed);
-    v = v.wrapping_mul((seed >> 16) | 1);
-    v ^= v.wrapping_mul(0x0552_6c56);
-    v ^= v.wrapping_mul(0x53a2_2864);
-    v.reverse_bits()
+    owen_hash(v.reverse_bits(), seed).reverse_bits()
+}
+
+/// The hash of [`owen_scramble`] on the reversed bits `r` of a fraction, returning the
+/// reversed bits of the scrambled fraction: `owen_scramble(v, s)` is
+/// `owen_hash(reverse(v), s)` reversed. Multiplication carries from low bits to high, so on
+/// reversed bits each bit of the fraction depends only on the bits above it. Callers that
+/// chain scrambles keep the bits reversed in between: bit reversal is some 16 instructions
+/// on x86-64, as many as the hash itself.
+#[inline]
+fn owen_hash(mut r: u32, seed: u32) -> u32 {
+    r ^= r.wrapping_mul(0x3d20_adea);
+    r = r.wrapping_add(seed);
+    r = r.wrapping_mul((seed >> 16) | 1);
+    r ^= r.wrapping_mul(0x0552_6c56);
+    r ^= r.wrapping_mul(0x53a2_2864);
+    r
 }
 
 /// Element `i` of a pseudo-random permutation of `0..n` chosen by `seed` (Kensler 2013,
@@ -333,9 +362,11 @@ impl Sampler {
                 ((stratum as f32 + self.independent()) / count as f32).min(ONE_BELOW)
             }
             Generator::Sobol => {
+                // unit(owen_scramble(sobol_0(j), h >> 32)) with j = owen_scramble(sample, h);
+                // sobol_0 is a reversal, so the scramble's own first reversal undoes it.
                 let h = self.dimension_hash();
-                let j = owen_scramble(self.sample, h as u32);
-                unit(owen_scramble(sobol_0(j), (h >> 32) as u32))
+                let j = owen_hash(self.reversed_sample, h as u32).reverse_bits();
+                unit(owen_hash(j, (h >> 32) as u32).reverse_bits())
             }
         }
     }
@@ -361,13 +392,16 @@ impl Sampler {
                 )
             }
             Generator::Sobol => {
+                // (unit(owen_scramble(sobol_0(j), g)), unit(owen_scramble(sobol_1(j), g >> 32)))
+                // with j = owen_scramble(sample, h), g = mix64(h), the reversals folded away
+                // where they cancel and the last two done as one 64-bit reversal.
                 let h = self.dimension_hash();
-                let j = owen_scramble(self.sample, h as u32);
+                let j = owen_hash(self.reversed_sample, h as u32).reverse_bits();
                 let g = mix64(h);
-                Vec2::new(
-                    unit(owen_scramble(sobol_0(j), g as u32)),
-                    unit(owen_scramble(sobol_1(j), (g >> 32) as u32)),
-                )
+                let x = owen_hash(j, g as u32);
+                let y = owen_hash(sobol_1_reversed(j), (g >> 32) as u32);
+                let xy = ((u64::from(y) << 32) | u64::from(x)).reverse_bits();
+                Vec2::new(unit((xy >> 32) as u32), unit(xy as u32))
             }
         }
     }
@@ -440,6 +474,39 @@ mod tests {
         };
         for i in (0..1u32 << 12).chain([u32::MAX, 0xdead_beef, 1 << 31]) {
             assert_eq!(sobol_1(i), direct(i), "{i:#x}");
+        }
+    }
+
+    /// The Sobol sampler's dimensions are the scrambled points of the module's definition,
+    /// computed with the reversals of [`owen_scramble`] spelled out.
+    #[test]
+    fn sobol_sampler_draws_the_scrambled_points() {
+        let set = PixelSamples::new(SamplerKind::Sobol, 64);
+        for (pixel, sample) in [(0, 0), (3, 1), (77, 12), (1 << 20, 63), (5, u64::MAX)] {
+            let mut s = set.sampler(9, pixel, sample);
+            let key = stream_key(9, pixel);
+            let i = sample as u32;
+            for d in 0..12u64 {
+                let h = mix64(key ^ d.wrapping_mul(0xa076_1d64_78bd_642f));
+                let j = owen_scramble(i, h as u32);
+                if d % 3 == 0 {
+                    assert_eq!(
+                        s.next_1d(),
+                        unit(owen_scramble(sobol_0(j), (h >> 32) as u32))
+                    );
+                } else {
+                    let g = mix64(h);
+                    let expected = Vec2::new(
+                        unit(owen_scramble(sobol_0(j), g as u32)),
+                        unit(owen_scramble(sobol_1(j), (g >> 32) as u32)),
+                    );
+                    assert_eq!(
+                        s.next_2d(),
+                        expected,
+                        "pixel {pixel} sample {sample} dim {d}"
+                    );
+                }
+            }
         }
     }
 
