@@ -37,7 +37,9 @@ impl LightSampler {
         let count = scene.lights.len();
         match select {
             LightSelect::Uniform => LightSampler::Uniform { count },
-            LightSelect::Power if count == 0 => LightSampler::Uniform { count },
+            // One light is chosen with probability 1 either way; the uniform rule says so
+            // without searching a table (the single-light fast path).
+            LightSelect::Power if count <= 1 => LightSampler::Uniform { count },
             LightSelect::Power => {
                 LightSampler::Power(Distribution1D::new(&relative(&powers(scene))))
             }

@@ -97,6 +97,17 @@ impl Material {
         matches!(self, Material::Mirror { .. } | Material::Dielectric { .. })
     }
 
+    /// True if its BSDF depends on the surface coordinates (a textured albedo).
+    pub fn is_textured(&self) -> bool {
+        matches!(
+            self,
+            Material::Diffuse {
+                albedo: Texture::Checker { .. },
+                ..
+            }
+        )
+    }
+
     /// True if light can pass through.
     pub fn has_transmission(&self) -> bool {
         matches!(self, Material::Dielectric { .. })
@@ -296,7 +307,13 @@ impl Bsdf {
                 // through the frame rounds the cosine (and can move a direction at the
                 // horizon to the other side, where the density is 0).
                 let wi = to_world(wi_l);
-                let pdf = self.pdf(wo, wi);
+                // `self.pdf(wo, wi)`, with `wo`'s local cosine already at hand.
+                let cos_i = wi.dot(self.frame.n);
+                let pdf = if diffuse_reflects(wo_l.z, cos_i, two_sided) {
+                    cos_i.abs() * FRAC_1_PI
+                } else {
+                    0.0
+                };
                 if pdf <= 0.0 {
                     return None;
                 }

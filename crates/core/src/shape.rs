@@ -160,6 +160,25 @@ impl Shape {
         }
     }
 
+    /// [`Shape::surface_point_with`] for a surface whose coordinates nothing reads (its
+    /// material has no texture): the same point, normal and error bound, bit for bit, but a
+    /// sphere's `uv` is left zero. A sphere's coordinates cost an `atan2` and an `acos`, a
+    /// twentieth of the instructions of a `whitted` frame, whose spheres are mirror and glass.
+    #[inline]
+    pub fn surface_point_untextured(
+        &self,
+        c: &ShapeConstants,
+        ray: &Ray,
+        hit: &ShapeHit,
+    ) -> SurfacePoint {
+        match *self {
+            Shape::Sphere { center, radius } => {
+                sphere_point_without_uv(center, radius, ray.at(hit.t))
+            }
+            _ => self.surface_point_with(c, ray, hit),
+        }
+    }
+
     /// A point uniformly distributed over the surface; `pdf` is `1 / area` (0 where that is not
     /// a finite float: a shape of zero or subnormal area).
     pub fn sample_area(&self, u: Vec2) -> Sample<SurfacePoint> {
@@ -440,6 +459,20 @@ fn pow2(k: i32) -> f32 {
 /// The sphere point nearest `p_approx`: re-projecting onto the sphere removes the error the
 /// ray parameter carried.
 fn sphere_point(center: Vec3, radius: f32, p_approx: Vec3) -> SurfacePoint {
+    let point = sphere_point_without_uv(center, radius, p_approx);
+    let n = point.n;
+    let phi = n.y.atan2(n.x);
+    let phi = if phi < 0.0 { phi + 2.0 * PI } else { phi };
+    let theta = n.z.clamp(-1.0, 1.0).acos();
+    SurfacePoint {
+        uv: Vec2::new(phi / (2.0 * PI), theta / PI),
+        ..point
+    }
+}
+
+/// [`sphere_point`] with `uv` left zero.
+#[inline]
+fn sphere_point_without_uv(center: Vec3, radius: f32, p_approx: Vec3) -> SurfacePoint {
     // Below radii of ~1e-19 the squared length underflowed and every normal was +z: scale
     // before normalising there (and only there, so that other normals keep their bits).
     let d = p_approx - center;
@@ -450,13 +483,10 @@ fn sphere_point(center: Vec3, radius: f32, p_approx: Vec3) -> SurfacePoint {
         direction(d).unwrap_or(Vec3::Z)
     };
     let p = center + radius * n;
-    let phi = n.y.atan2(n.x);
-    let phi = if phi < 0.0 { phi + 2.0 * PI } else { phi };
-    let theta = n.z.clamp(-1.0, 1.0).acos();
     SurfacePoint {
         p,
         n,
-        uv: Vec2::new(phi / (2.0 * PI), theta / PI),
+        uv: Vec2::ZERO,
         error: gamma(8) * (center.abs() + Vec3::splat(radius)).max_element(),
     }
 }

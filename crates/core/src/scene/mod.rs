@@ -51,7 +51,8 @@ pub struct Hit {
     /// Unit shading normal, in the same hemisphere as `ng`.
     pub ns: Vec3,
     /// Surface coordinates: a mesh's texture coordinates where it has them, else the
-    /// shape's own parameterisation.
+    /// shape's own parameterisation; zero on a sphere whose material has no texture
+    /// (nothing reads them there, and they cost an `atan2` and an `acos`).
     pub uv: Vec2,
     /// Bound on the absolute floating-point error of `p`.
     pub error: f32,
@@ -249,7 +250,12 @@ impl Scene {
 
     fn make_hit(&self, ray: &Ray, k: usize, h: &shape::ShapeHit) -> Hit {
         let prim = &self.prims[k];
-        let sp = prim.shape.surface_point_with(&self.constants[k], ray, h);
+        let c = &self.constants[k];
+        let sp = if self.materials[prim.material as usize].is_textured() {
+            prim.shape.surface_point_with(c, ray, h)
+        } else {
+            prim.shape.surface_point_untextured(c, ray, h)
+        };
         let (mut ng, mut ns) = (sp.n, sp.n);
         if prim.normals != NONE {
             let [n0, n1, n2] = self.vertex_normals[prim.normals as usize];
