@@ -67,6 +67,9 @@ impl LightSampler {
     pub fn sample(&self, _p: Vec3, u: f32) -> Option<SampledLight> {
         match self {
             LightSampler::Uniform { count: 0 } => None,
+            // The single-light fast path: what the general rule gives for one light, without
+            // its integer-float conversions and division.
+            LightSampler::Uniform { count: 1 } => Some(SampledLight { light: 0, pmf: 1.0 }),
             LightSampler::Uniform { count } => {
                 let light = ((u * *count as f32) as usize).min(count - 1);
                 Some(SampledLight {
@@ -86,6 +89,7 @@ impl LightSampler {
     #[inline]
     pub fn pmf(&self, _p: Vec3, light: usize) -> f32 {
         match self {
+            LightSampler::Uniform { count: 1 } => 1.0,
             LightSampler::Uniform { count } => 1.0 / *count as f32,
             LightSampler::Power(d) => d.pmf(light),
         }
