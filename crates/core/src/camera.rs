@@ -54,6 +54,12 @@ impl Camera {
         }
     }
 
+    /// Whether the camera has a lens (a thin lens of positive radius): a pinhole camera's
+    /// rays ignore their lens sample.
+    pub fn has_lens(&self) -> bool {
+        self.lens_radius > 0.0
+    }
+
     /// The primary ray through film position `film` (pixels; `x` right, `y` down), with `u_lens`
     /// choosing the point on the lens. Directions are unit length.
     pub fn ray(&self, film: Vec2, u_lens: Vec2) -> Ray {

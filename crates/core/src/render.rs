@@ -21,6 +21,7 @@ use glam::Vec2;
 use rayon::prelude::*;
 use std::ops::Range;
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Mutex, PoisonError};
 use std::time::Instant;
 
 /// Edge length of a square render tile, in pixels.
@@ -372,27 +373,50 @@ impl Renderer {
         if let Some(a) = active {
             assert_eq!(a.len(), film.pixels.len(), "one activity flag per pixel");
         }
-        let film_ref = &*film;
-        let results: Vec<TileResult<S>> = self.pool.install(|| {
+        let width = s.width as usize;
+        // Tiles read their pixels from the film and write them back under a lock (two short
+        // copies per tile), through a buffer each rayon job reuses: a pass allocates no
+        // per-tile images, and the film's memory is written once, not copied again after
+        // the pass (at 640 x 480 and 1 spp that copy and its page faults were a sixth of the
+        // frame).
+        let film_pixels = Mutex::new(&mut film.pixels);
+        let results: Vec<(S, PassStats)> = self.pool.install(|| {
             self.tiles
                 .par_iter()
-                .map(|&(x0, y0)| {
-                    stats::take_thread_counts();
-                    let (w, h) = (TILE.min(s.width - x0), TILE.min(s.height - y0));
-                    let mut state = new_tile();
-                    let mut pixels = Vec::with_capacity((w * h) as usize);
-                    let mut nonfinite = 0;
-                    for y in y0..y0 + h {
-                        for x in x0..x0 + w {
+                .map_init(
+                    || Vec::with_capacity((TILE * TILE) as usize),
+                    |pixels: &mut Vec<PixelStats>, &(x0, y0)| {
+                        stats::take_thread_counts();
+                        let (w, h) = (TILE.min(s.width - x0), TILE.min(s.height - y0));
+                        let rows = || (y0..y0 + h).map(|y| y as usize * width + x0 as usize);
+                        pixels.clear();
+                        {
+                            let film = film_pixels.lock().unwrap_or_else(PoisonError::into_inner);
+                            for row in rows() {
+                                pixels.extend_from_slice(&film[row..row + w as usize]);
+                            }
+                        }
+                        let mut state = new_tile();
+                        let mut nonfinite = 0;
+                        for (k, px) in pixels.iter_mut().enumerate() {
+                            let (x, y) = (x0 + k as u32 % w, y0 + k as u32 / w);
                             let pixel_index = y as u64 * s.width as u64 + x as u64;
-                            let mut px = film_ref.pixels[pixel_index as usize];
                             let on = active.is_none_or(|a| a[pixel_index as usize]);
                             for i in samples.clone().filter(|_| on) {
                                 let mut sampler =
                                     self.samples.sampler(s.seed, pixel_index, u64::from(i));
                                 let film_pos = Vec2::new(x as f32, y as f32)
                                     + self.filter.sample(&mut sampler);
-                                let ray = self.camera.ray(film_pos, sampler.next_2d());
+                                // A pinhole camera ignores its lens sample: its dimension
+                                // is skipped, not computed, and the later ones keep their
+                                // numbers.
+                                let u_lens = if self.camera.has_lens() {
+                                    sampler.next_2d()
+                                } else {
+                                    sampler.skip_2d();
+                                    Vec2::ZERO
+                                };
+                                let ray = self.camera.ray(film_pos, u_lens);
                                 let l = li(&mut state, &ray, &mut sampler);
                                 if l.is_finite() {
                                     px.add(l);
@@ -400,53 +424,40 @@ impl Renderer {
                                     nonfinite += 1;
                                 }
                             }
-                            pixels.push(px);
                         }
-                    }
-                    let rays = stats::take_thread_counts();
-                    tile_done(&TileView {
-                        x0,
-                        y0,
-                        width: w,
-                        height: h,
-                        pixels: &pixels,
-                    });
-                    TileResult {
-                        x0,
-                        y0,
-                        w,
-                        pixels,
-                        state,
-                        stats: PassStats {
+                        let rays = stats::take_thread_counts();
+                        {
+                            let mut film =
+                                film_pixels.lock().unwrap_or_else(PoisonError::into_inner);
+                            for (row, tile_row) in rows().zip(pixels.chunks(w as usize)) {
+                                film[row..row + w as usize].copy_from_slice(tile_row);
+                            }
+                        }
+                        tile_done(&TileView {
+                            x0,
+                            y0,
+                            width: w,
+                            height: h,
+                            pixels,
+                        });
+                        let stats = PassStats {
                             rays,
                             nonfinite_samples: nonfinite,
-                        },
-                    }
-                })
+                        };
+                        (state, stats)
+                    },
+                )
                 .collect()
         });
         let mut total = PassStats::default();
         let mut states = Vec::with_capacity(results.len());
-        for t in results {
-            for (i, p) in t.pixels.into_iter().enumerate() {
-                let (x, y) = (t.x0 + i as u32 % t.w, t.y0 + i as u32 / t.w);
-                film.pixels[(y * s.width + x) as usize] = p;
-            }
-            total.rays += t.stats.rays;
-            total.nonfinite_samples += t.stats.nonfinite_samples;
-            states.push(t.state);
+        for (state, stats) in results {
+            total.rays += stats.rays;
+            total.nonfinite_samples += stats.nonfinite_samples;
+            states.push(state);
         }
         (states, total)
     }
-}
-
-struct TileResult<S> {
-    x0: u32,
-    y0: u32,
-    w: u32,
-    pixels: Vec<PixelStats>,
-    state: S,
-    stats: PassStats,
 }
 
 /// Renders `scene` with the per-sample estimator `integrator`: all of `settings.spp` in one

@@ -405,6 +405,22 @@ impl Sampler {
             }
         }
     }
+
+    /// Opens the next dimension as [`Sampler::next_2d`] does, without computing its point,
+    /// for a caller that would ignore it (a pinhole camera's lens sample): the dimensions
+    /// after it get the same numbers as if it had been drawn.
+    #[inline]
+    pub fn skip_2d(&mut self) {
+        match self.generator {
+            // Two numbers from the PCG stream, as `next_2d` draws them.
+            Generator::Independent => self.rng.advance(2),
+            Generator::Stratified { .. } => {
+                self.dimension += 1;
+                self.rng.advance(2);
+            }
+            Generator::Sobol => self.dimension += 1,
+        }
+    }
 }
 
 /// The largest `f32` below 1, where rounding of `(k + u) / n` could otherwise land on 1.
@@ -506,6 +522,26 @@ mod tests {
                         "pixel {pixel} sample {sample} dim {d}"
                     );
                 }
+            }
+        }
+    }
+
+    /// Skipping a 2D dimension leaves every later dimension as drawing it would, for every
+    /// kind.
+    #[test]
+    fn a_skipped_dimension_leaves_the_later_ones_alone() {
+        for kind in SamplerKind::ALL {
+            let set = PixelSamples::new(kind, 16);
+            let (mut drawn, mut skipped) = (set.sampler(4, 9, 5), set.sampler(4, 9, 5));
+            drawn.next_2d();
+            drawn.next_1d();
+            skipped.next_2d();
+            skipped.next_1d();
+            drawn.next_2d();
+            skipped.skip_2d();
+            for _ in 0..6 {
+                assert_eq!(drawn.next_1d(), skipped.next_1d(), "{kind}");
+                assert_eq!(drawn.next_2d(), skipped.next_2d(), "{kind}");
             }
         }
     }
