@@ -37,9 +37,7 @@ impl LightSampler {
         let count = scene.lights.len();
         match select {
             LightSelect::Uniform => LightSampler::Uniform { count },
-            // One light is chosen with probability 1 either way; the uniform rule says so
-            // without searching a table (the single-light fast path).
-            LightSelect::Power if count <= 1 => LightSampler::Uniform { count },
+            LightSelect::Power if count == 0 => LightSampler::Uniform { count },
             LightSelect::Power => {
                 LightSampler::Power(Distribution1D::new(&relative(&powers(scene))))
             }
@@ -67,9 +65,6 @@ impl LightSampler {
     pub fn sample(&self, _p: Vec3, u: f32) -> Option<SampledLight> {
         match self {
             LightSampler::Uniform { count: 0 } => None,
-            // The single-light fast path: what the general rule gives for one light, without
-            // its integer-float conversions and division.
-            LightSampler::Uniform { count: 1 } => Some(SampledLight { light: 0, pmf: 1.0 }),
             LightSampler::Uniform { count } => {
                 let light = ((u * *count as f32) as usize).min(count - 1);
                 Some(SampledLight {
@@ -89,7 +84,6 @@ impl LightSampler {
     #[inline]
     pub fn pmf(&self, _p: Vec3, light: usize) -> f32 {
         match self {
-            LightSampler::Uniform { count: 1 } => 1.0,
             LightSampler::Uniform { count } => 1.0 / *count as f32,
             LightSampler::Power(d) => d.pmf(light),
         }

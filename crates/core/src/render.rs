@@ -377,8 +377,8 @@ impl Renderer {
         // Tiles read their pixels from the film and write them back under a lock (two short
         // copies per tile), through a buffer each rayon job reuses: a pass allocates no
         // per-tile images, and the film's memory is written once, not copied again after
-        // the pass (at 640 x 480 and 1 spp that copy and its page faults were a sixth of the
-        // frame).
+        // the pass (at 640 x 480 and 1 spp that copy and its page faults were a tenth of the
+        // frame's CPU time).
         let film_pixels = Mutex::new(&mut film.pixels);
         let results: Vec<(S, PassStats)> = self.pool.install(|| {
             self.tiles
