@@ -12,6 +12,17 @@ use russian_roulette::iterative_pt::pt_core::technique::{Stage, StageError, Tech
 use russian_roulette::iterative_pt::{SAMPLING, sampling};
 use russian_roulette::{MAX_DEPTH, RR, RR_MIN_DEPTH, Rule, roulette};
 
+/// `--rr-min-depth` of stage 6: stage 5's parameter with roulette from the fifth bounce, as
+/// in the paper's reference implementation (Mitsuba's `rr_depth` 5). Throughput roulette
+/// right after a guided bounce ends the very paths the guide sent towards the light: their
+/// `beta` is small there because the mixture density `q` is large, so `q_rr = 1 - beta`
+/// takes back what the guide gained (measured in lecture 6).
+pub const GUIDED_RR_MIN_DEPTH: Param = Param {
+    default: "4",
+    help: "the first N bounces of a path never end by roulette (4 in path guiding, as the paper's Mitsuba implementation: roulette on the throughput just after a guided bounce undoes the guide)",
+    ..RR_MIN_DEPTH
+};
+
 /// The D-trees' flux threshold `rho` of the paper.
 pub const RHO: f32 = 0.01;
 
@@ -40,9 +51,9 @@ pub const SPATIAL_FILTER: Param = Param {
 /// `--iterations`: which iterations make the image.
 pub const ITERATIONS: Param = Param {
     name: "iterations",
-    kind: Kind::Choice(&["last", "all"]),
-    default: "last",
-    help: "the image is the last iteration's samples alone (the paper), or every iteration's, training included, averaged with equal weight (both unbiased)",
+    kind: Kind::Choice(&["last", "all", "weighted"]),
+    default: "weighted",
+    help: "the image is the last iteration's samples alone (the paper), every iteration's, training included, averaged with equal weight, or the last four iterations' images weighted by the inverse of their estimated variance (Mueller 2019); all unbiased",
 };
 
 /// `--pass-spp`: samples per pixel of one training pass.
@@ -99,7 +110,7 @@ pub const STAGE: Stage = Stage {
         MAX_DEPTH,
         SAMPLING,
         RR,
-        RR_MIN_DEPTH,
+        GUIDED_RR_MIN_DEPTH,
         BSDF_FRACTION,
         SPATIAL_FILTER,
         ITERATIONS,
@@ -111,7 +122,7 @@ pub const STAGE: Stage = Stage {
         "",
         "--sampling bsdf",
         "--bsdf-fraction learn --spatial-filter stochastic --pass-spp 1",
-        "--iterations all",
+        "--iterations last",
     ],
     build,
 };
@@ -147,7 +158,8 @@ pub fn path_guiding(params: &Params, scene: &Scene) -> Result<PathGuiding, Stage
             filter,
             combine: match params.text(ITERATIONS.name) {
                 "all" => Combine::All,
-                _ => Combine::Last,
+                "last" => Combine::Last,
+                _ => Combine::Weighted,
             },
         },
     })

@@ -8,6 +8,7 @@ use russian_roulette::iterative_pt::PathTracer;
 use russian_roulette::iterative_pt::Sampling;
 use russian_roulette::iterative_pt::policy::Termination;
 use russian_roulette::iterative_pt::policy::{NoRecorder, Recorder};
+use russian_roulette::iterative_pt::pt_core::estimate::Estimate;
 use russian_roulette::iterative_pt::pt_core::film::Film;
 use russian_roulette::iterative_pt::pt_core::light_sampler::LightSampler;
 use russian_roulette::iterative_pt::pt_core::params::depth_name;
@@ -15,6 +16,7 @@ use russian_roulette::iterative_pt::pt_core::render::{
     PassStats, Progress, Render, RenderSettings, RenderStats, Renderer, Stopwatch,
 };
 use russian_roulette::iterative_pt::pt_core::{Integrator, Scene, Technique};
+use std::collections::VecDeque;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// How the guide learns.
@@ -38,7 +40,8 @@ pub struct Training {
 
 /// Which iterations' samples make the image. Every iteration's estimator is unbiased
 /// (each samples from a distribution fixed before it starts, mixed with the BSDF), so
-/// either choice is unbiased; they differ in variance.
+/// every choice is unbiased (up to the weights' dependence on a global variance estimate,
+/// see [`Combine::Weighted`]); they differ in variance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Combine {
     /// The last iteration's alone (the 2017 paper): earlier iterations sampled from worse
@@ -49,6 +52,79 @@ pub enum Combine {
     /// sample little (where it is not needed); where the first iterations are much noisier
     /// than the last, they add more noise than their samples take off.
     All,
+    /// The last [`WEIGHTED_ITERATIONS`] iterations' images weighted by the inverse of their
+    /// estimated variance (Müller 2019, "Practical path guiding in production"):
+    ///
+    /// ```text
+    /// I = sum_i w_i I_i / sum_i w_i,    w_i = N_i / v_i,
+    /// v_i = mean over pixels p and channels of s_i^2(p) / (m(p)^2 + 0.01)
+    /// ```
+    ///
+    /// with `N_i` the iteration's samples per pixel, `s_i^2(p)` the variance of one of its
+    /// samples in pixel `p` (the film's Welford estimate) and `m(p)` the mean of all the
+    /// combined samples there: `v_i` is the relative variance of one sample of iteration
+    /// `i`, the variance of its image `v_i / N_i`, and these weights minimise the variance
+    /// of the combination. Each `I_i` is unbiased and the weights are one global number per
+    /// iteration (not per pixel, whose noise would correlate with the pixel's own mean), so
+    /// the combination's bias is negligible.
+    Weighted,
+}
+
+/// How many of the last iterations [`Combine::Weighted`] combines (Müller 2019 combines
+/// the last four): earlier ones have few samples, whose variance estimate is unreliable
+/// (a rare bright path missed makes it small and the weight large), and little weight.
+pub const WEIGHTED_ITERATIONS: usize = 4;
+
+/// The films combined with the weights of [`Combine::Weighted`]: per pixel and channel the
+/// weighted mean, the variance of the mean `sum_i w_i^2 Var(I_i) / (sum_i w_i)^2` and the
+/// total count (a Welford state with that mean and variance of the mean).
+pub fn inverse_variance(films: &[Film]) -> Film {
+    let Some(first) = films.first() else {
+        return Film::new(0, 0);
+    };
+    let mut pooled = first.clone();
+    for f in &films[1..] {
+        for (p, q) in pooled.pixels.iter_mut().zip(&f.pixels) {
+            *p = p.merge(q);
+        }
+    }
+    let weights: Vec<f64> = films
+        .iter()
+        .map(|f| {
+            let n = f.pixels.iter().map(|p| p.count()).sum::<u64>() as f64
+                / f.pixels.len().max(1) as f64;
+            let mut v = 0.0;
+            for (p, m) in f.pixels.iter().zip(&pooled.pixels) {
+                for (e, mean) in p.channels.iter().zip(m.mean()) {
+                    v += e.variance() / (mean * mean + 0.01);
+                }
+            }
+            let v = v / (3 * f.pixels.len().max(1)) as f64;
+            // A film with no spread (too few samples, or a black image) takes the weight
+            // of its samples alone.
+            if v > 0.0 { n / v } else { n }
+        })
+        .collect();
+    let total: f64 = weights.iter().sum();
+    if total <= 0.0 {
+        return pooled; // no samples at all
+    }
+    let mut out = Film::new(first.width, first.height);
+    for (k, pixel) in out.pixels.iter_mut().enumerate() {
+        for c in 0..3 {
+            let (mut mean, mut var, mut count) = (0.0, 0.0, 0u64);
+            for (f, w) in films.iter().zip(&weights) {
+                let e = &f.pixels[k].channels[c];
+                let w = w / total;
+                mean += w * e.mean;
+                var += w * w * e.variance_of_mean();
+                count += e.count;
+            }
+            let n = count as f64;
+            pixel.channels[c] = Estimate::from_state(count, mean, var * n * (n - 1.0).max(0.0));
+        }
+    }
+    out
 }
 
 /// Path guiding (Müller, Gross and Novák 2017) on stage 5's path loop with roulette.
@@ -72,8 +148,9 @@ pub enum Combine {
 /// budget, an iteration that would leave less than twice its own length takes all that
 /// remains (as in the paper); with a time limit, training stops once it would pass half the
 /// time (training counts in the time), and the last iteration renders until the limit. The
-/// image is the last iteration's alone, or every iteration's samples averaged
-/// ([`Combine`], `--iterations last|all`).
+/// image is the last iteration's alone, every iteration's samples averaged, or the last
+/// few iterations weighted by their inverse variance ([`Combine`], `--iterations
+/// last|all|weighted`).
 #[derive(Clone, Debug)]
 pub struct PathGuiding {
     /// Longest path kept, in bounces.
@@ -96,7 +173,8 @@ pub struct Iteration<'a> {
     pub spp: u32,
     /// Seconds on the render's clock since the render began, when it ended.
     pub seconds: f64,
-    /// Its image (with [`Combine::All`], that of every iteration so far).
+    /// Its image (with [`Combine::All`], that of every iteration so far; with
+    /// [`Combine::Weighted`], the weighted combination of the last ones so far).
     pub film: &'a Film,
     /// The tree it sampled from (its sampling trees) and recorded into (its building trees).
     pub tree: &'a SdTree,
@@ -139,6 +217,8 @@ impl PathGuiding {
         let mut tree = SdTree::new(scene.bounds());
         let mut stats = RenderStats::default();
         let mut film = Film::new(settings.width, settings.height);
+        // Combine::Weighted: the last iterations' films.
+        let mut kept: VecDeque<Film> = VecDeque::new();
         let (mut done, mut k) = (0u32, 0u32);
         let (mut training_seconds, mut last_length) = (0.0f64, 0.0f64);
         let (mut peak_memory, mut peak_nodes, mut records) = (0usize, 0usize, 0u64);
@@ -161,7 +241,7 @@ impl PathGuiding {
                 peak_memory = peak_memory.max(tree.memory());
                 peak_nodes = peak_nodes.max(tree.node_count());
             }
-            if t.combine == Combine::Last {
+            if t.combine != Combine::All {
                 film = Film::new(settings.width, settings.height);
             }
             let start = watch.seconds();
@@ -249,6 +329,16 @@ impl PathGuiding {
             if !last {
                 records += tree.recorded();
             }
+            if t.combine == Combine::Weighted {
+                if kept.len() == WEIGHTED_ITERATIONS {
+                    kept.pop_front();
+                }
+                kept.push_back(std::mem::replace(
+                    &mut film,
+                    Film::new(settings.width, settings.height),
+                ));
+                film = inverse_variance(kept.make_contiguous());
+            }
             on_iteration(&Iteration {
                 index: k,
                 spp: rendered,
@@ -320,6 +410,7 @@ impl Technique for PathGuiding {
         let combine = match self.training.combine {
             Combine::Last => "",
             Combine::All => "-all",
+            Combine::Weighted => "-weighted",
         };
         format!(
             "path-{}-d{}{}{}{filter}{combine}",
@@ -337,5 +428,52 @@ impl Technique for PathGuiding {
         progress: &Progress<'_>,
     ) -> Render {
         self.render_iterations(scene, settings, progress, |_| {})
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use russian_roulette::iterative_pt::pt_core::Rgb;
+
+    /// A 2 x 1 film whose pixels got the given samples (the same in every channel).
+    fn film(samples: &[[f32; 2]]) -> Film {
+        let mut f = Film::new(2, 1);
+        for s in samples {
+            for (p, &x) in f.pixels.iter_mut().zip(s) {
+                p.add(Rgb::splat(x));
+            }
+        }
+        f
+    }
+
+    /// Two images of one value, one six times noisier per sample (variance 8 against 4 / 3)
+    /// with half the samples: the weights are `N_i / v_i`, 1 : 12, so the combination's mean is the weighted mean
+    /// and its variance of the mean `sum w_i^2 Var(I_i) / (sum w_i)^2`, below both.
+    #[test]
+    fn inverse_variance_weights_by_samples_over_variance() {
+        let noisy = film(&[[0.0, 0.0], [4.0, 4.0]]);
+        let quiet = film(&[[1.0, 1.0], [3.0, 3.0], [1.0, 1.0], [3.0, 3.0]]);
+        let c = inverse_variance(&[noisy.clone(), quiet.clone()]);
+        let (wn, wq) = (1.0 / 13.0, 12.0 / 13.0);
+        for k in 0..2 {
+            let (n, q, e) = (
+                &noisy.pixels[k].channels[0],
+                &quiet.pixels[k].channels[0],
+                &c.pixels[k].channels[0],
+            );
+            assert!((e.mean - (wn * n.mean + wq * q.mean)).abs() < 1e-12);
+            let var = wn * wn * n.variance_of_mean() + wq * wq * q.variance_of_mean();
+            assert!((e.variance_of_mean() - var).abs() < 1e-12 * var.max(1.0));
+            assert!(e.variance_of_mean() < q.variance_of_mean());
+            assert_eq!(e.count, 6);
+        }
+        // One film is itself; films without spread are weighted by their samples.
+        assert_eq!(
+            inverse_variance(std::slice::from_ref(&quiet)).pixels[0].mean(),
+            quiet.pixels[0].mean()
+        );
+        let flat = inverse_variance(&[film(&[[1.0, 1.0]]), film(&[[4.0, 4.0]; 3])]);
+        assert!((flat.pixels[1].channels[2].mean - 3.25).abs() < 1e-12);
     }
 }

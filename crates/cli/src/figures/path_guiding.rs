@@ -212,7 +212,8 @@ fn iterations(
 ) -> Result<String, CliError> {
     let name = &scene.name;
     let entry = crate::stages::find("path-guiding")?;
-    let given = split_flags("").map_err(usage)?;
+    // Each iteration's own image, not the weighted combination of the default.
+    let given = split_flags("--iterations last").map_err(usage)?;
     let (_, params) = entry
         .stage
         .technique(&given, scene)
