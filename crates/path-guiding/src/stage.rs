@@ -52,8 +52,8 @@ pub const SPATIAL_FILTER: Param = Param {
 pub const ITERATIONS: Param = Param {
     name: "iterations",
     kind: Kind::Choice(&["last", "all", "weighted"]),
-    default: "weighted",
-    help: "the image is the last iteration's samples alone (the paper), every iteration's, training included, averaged with equal weight, or the last four iterations' images weighted by the inverse of their estimated variance (Mueller 2019); all unbiased",
+    default: "all",
+    help: "the image is the last iteration's samples alone (the paper), every iteration's, training included, averaged with equal weight (both unbiased), or the last four iterations' images weighted by the inverse of their estimated variance (Mueller 2019; consistent, but biased low when an iteration has few samples)",
 };
 
 /// `--pass-spp`: samples per pixel of one training pass.
@@ -157,9 +157,9 @@ pub fn path_guiding(params: &Params, scene: &Scene) -> Result<PathGuiding, Stage
             fraction,
             filter,
             combine: match params.text(ITERATIONS.name) {
-                "all" => Combine::All,
                 "last" => Combine::Last,
-                _ => Combine::Weighted,
+                "weighted" => Combine::Weighted,
+                _ => Combine::All,
             },
         },
     })

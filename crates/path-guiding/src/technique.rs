@@ -40,8 +40,8 @@ pub struct Training {
 
 /// Which iterations' samples make the image. Every iteration's estimator is unbiased
 /// (each samples from a distribution fixed before it starts, mixed with the BSDF), so
-/// every choice is unbiased (up to the weights' dependence on a global variance estimate,
-/// see [`Combine::Weighted`]); they differ in variance.
+/// [`Combine::Last`] and [`Combine::All`] are unbiased; [`Combine::Weighted`] is only
+/// consistent. They differ in variance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Combine {
     /// The last iteration's alone (the 2017 paper): earlier iterations sampled from worse
@@ -64,9 +64,13 @@ pub enum Combine {
     /// samples in pixel `p` (the film's Welford estimate) and `m(p)` the mean of all the
     /// combined samples there: `v_i` is the relative variance of one sample of iteration
     /// `i`, the variance of its image `v_i / N_i`, and these weights minimise the variance
-    /// of the combination. Each `I_i` is unbiased and the weights are one global number per
-    /// iteration (not per pixel, whose noise would correlate with the pixel's own mean), so
-    /// the combination's bias is negligible.
+    /// of the combination. Each `I_i` is unbiased, and the weights are one global number
+    /// per iteration (a per-pixel weight would correlate with the pixel's own noise), but
+    /// they still come from the samples they weight: an iteration that missed a rare bright
+    /// path has a smaller mean *and* a smaller variance, so more weight, and the image comes
+    /// out too dark by an amount that falls with the samples per iteration. On a 4 x 4
+    /// image of `furnace-closed` at 256 spp that is 17% (4.6 standard errors), so this is
+    /// an option, not the default.
     Weighted,
 }
 

@@ -39,8 +39,8 @@ fn detail(r: &Render, name: &str) -> f64 {
         .1
 }
 
-/// The variants the tests render: the paper's guide with the stage's defaults (the last
-/// iterations weighted by inverse variance, roulette from the fifth bounce), and the learned
+/// The variants the tests render: the paper's guide with the stage's defaults (every
+/// iteration's samples in the image, roulette from the fifth bounce), and the learned
 /// fraction with the stochastic filter at one sample per pass, its image made of every
 /// iteration.
 const VARIANTS: [&str; 2] = [
@@ -80,8 +80,7 @@ fn trained_guiding_keeps_the_known_answers() {
 /// `cornell` and `cornell-ceiling`: per-pixel Z-test on 24 x 24 pixels with Šidák's
 /// correction (alpha = 0.01 over the 1728 channels), at least 99% of channels accepted,
 /// and image means within 4 combined standard errors. The reference renders 2048 spp with
-/// another seed; the guided renders 512 (the image from their last four iterations, weighted by
-/// inverse variance, or every iteration).
+/// another seed; the guided renders 512 (the image from every iteration).
 #[test]
 fn guiding_agrees_with_stage_5() {
     let critical_z = sidak_critical_z(0.01, 24 * 24 * 3);
