@@ -150,7 +150,7 @@ impl PixelSamples {
             generator,
             key,
             sample: sample as u32,
-            reversed_sample: (sample as u32).reverse_bits(),
+            reversed_sample: reverse(sample as u32),
             dimension: 0,
         }
     }
@@ -232,9 +232,11 @@ fn sobol_1_reversed(i: u32) -> u32 {
 
 /// `SOBOL_1_REVERSED_BYTES[k][b]`: the XOR of the reversed direction numbers
 /// `reverse(v_{8k + j})` of the set bits `j` of the byte `b`.
-static SOBOL_1_REVERSED_BYTES: [[u32; 256]; 4] = sobol_1_reversed_tables();
+static SOBOL_1_REVERSED_BYTES: [[u32; 256]; 4] = byte_tables(sobol_1_reversed_columns());
 
-const fn sobol_1_reversed_tables() -> [[u32; 256]; 4] {
+/// The reversed direction numbers `reverse(v_k)` of [`sobol_1`]: the columns of the linear
+/// map [`sobol_1_reversed`].
+const fn sobol_1_reversed_columns() -> [u32; 32] {
     let mut v = [0u32; 32];
     v[0] = 1 << 31;
     let mut k = 1;
@@ -242,6 +244,17 @@ const fn sobol_1_reversed_tables() -> [[u32; 256]; 4] {
         v[k] = v[k - 1] ^ (v[k - 1] >> 1);
         k += 1;
     }
+    let mut k = 0;
+    while k < 32 {
+        v[k] = v[k].reverse_bits();
+        k += 1;
+    }
+    v
+}
+
+/// The tables that evaluate a linear map over GF(2) a byte at a time: `t[k][b]` is the
+/// XOR of the images `columns[8k + j]` of the set bits `j` of the byte `b`.
+const fn byte_tables(columns: [u32; 32]) -> [[u32; 256]; 4] {
     let mut t = [[0u32; 256]; 4];
     let mut byte = 0;
     while byte < 4 {
@@ -251,7 +264,7 @@ const fn sobol_1_reversed_tables() -> [[u32; 256]; 4] {
             let mut j = 0;
             while j < 8 {
                 if b & (1 << j) != 0 {
-                    x ^= v[8 * byte + j].reverse_bits();
+                    x ^= columns[8 * byte + j];
                 }
                 j += 1;
             }
@@ -261,6 +274,37 @@ const fn sobol_1_reversed_tables() -> [[u32; 256]; 4] {
         byte += 1;
     }
     t
+}
+
+/// `v.reverse_bits()`. x86-64 has no bit-reversal instruction: `reverse_bits` is some 23
+/// instructions there, a third of a Sobol dimension's cost in callgrind, and four lookups in
+/// [`REVERSED_BYTES`] are 14. Elsewhere (aarch64's `rbit`) the instruction is used.
+#[inline]
+fn reverse(v: u32) -> u32 {
+    if cfg!(target_arch = "x86_64") {
+        let t = &REVERSED_BYTES;
+        t[0][(v & 0xff) as usize]
+            | t[1][((v >> 8) & 0xff) as usize]
+            | t[2][((v >> 16) & 0xff) as usize]
+            | t[3][(v >> 24) as usize]
+    } else {
+        v.reverse_bits()
+    }
+}
+
+/// `REVERSED_BYTES[k][b]`: `b << 8k` with its bits reversed. Bit reversal is linear too: bit
+/// `k` goes to bit `31 - k`.
+static REVERSED_BYTES: [[u32; 256]; 4] = byte_tables(reversal_columns());
+
+/// The images `1 << (31 - k)` of the bits `1 << k` under bit reversal.
+const fn reversal_columns() -> [u32; 32] {
+    let mut c = [0u32; 32];
+    let mut k = 0;
+    while k < 32 {
+        c[k] = 1 << (31 - k);
+        k += 1;
+    }
+    c
 }
 
 /// A hash-based Owen (nested uniform) scramble of the binary fraction `v` with `seed`
@@ -277,8 +321,8 @@ pub fn owen_scramble(v: u32, seed: u32) -> u32 {
 /// reversed bits of the scrambled fraction: `owen_scramble(v, s)` is
 /// `owen_hash(reverse(v), s)` reversed. Multiplication carries from low bits to high, so on
 /// reversed bits each bit of the fraction depends only on the bits above it. Callers that
-/// chain scrambles keep the bits reversed in between: bit reversal is some 16 instructions
-/// on x86-64, as many as the hash itself.
+/// chain scrambles keep the bits reversed in between: bit reversal ([`reverse`]) costs about
+/// as much as the hash itself.
 #[inline]
 fn owen_hash(mut r: u32, seed: u32) -> u32 {
     r ^= r.wrapping_mul(0x3d20_adea);
@@ -365,8 +409,8 @@ impl Sampler {
                 // unit(owen_scramble(sobol_0(j), h >> 32)) with j = owen_scramble(sample, h);
                 // sobol_0 is a reversal, so the scramble's own first reversal undoes it.
                 let h = self.dimension_hash();
-                let j = owen_hash(self.reversed_sample, h as u32).reverse_bits();
-                unit(owen_hash(j, (h >> 32) as u32).reverse_bits())
+                let j = reverse(owen_hash(self.reversed_sample, h as u32));
+                unit(reverse(owen_hash(j, (h >> 32) as u32)))
             }
         }
     }
@@ -394,14 +438,13 @@ impl Sampler {
             Generator::Sobol => {
                 // (unit(owen_scramble(sobol_0(j), g)), unit(owen_scramble(sobol_1(j), g >> 32)))
                 // with j = owen_scramble(sample, h), g = mix64(h), the reversals folded away
-                // where they cancel and the last two done as one 64-bit reversal.
+                // where they cancel.
                 let h = self.dimension_hash();
-                let j = owen_hash(self.reversed_sample, h as u32).reverse_bits();
+                let j = reverse(owen_hash(self.reversed_sample, h as u32));
                 let g = mix64(h);
                 let x = owen_hash(j, g as u32);
                 let y = owen_hash(sobol_1_reversed(j), (g >> 32) as u32);
-                let xy = ((u64::from(y) << 32) | u64::from(x)).reverse_bits();
-                Vec2::new(unit((xy >> 32) as u32), unit(xy as u32))
+                Vec2::new(unit(reverse(x)), unit(reverse(y)))
             }
         }
     }
@@ -523,6 +566,19 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    /// The table reversal is `reverse_bits`.
+    #[test]
+    fn table_reversal_reverses() {
+        let mut x = 0x0123_4567u32;
+        for _ in 0..10_000 {
+            assert_eq!(reverse(x), x.reverse_bits());
+            x = x.wrapping_mul(0x9e37_79b9).wrapping_add(0x7f4a_7c15);
+        }
+        for k in 0..32 {
+            assert_eq!(reverse(1 << k), 1 << (31 - k));
         }
     }
 
