@@ -4,7 +4,7 @@
 ///
 /// Welford's update is numerically stable for any number of samples; the film keeps one
 /// per pixel and channel, and the tests use it for their k-standard-error tolerances.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Zeroable)]
 pub struct Estimate {
     /// Number of samples.
     pub count: u64,

@@ -5,7 +5,7 @@ use crate::estimate::Estimate;
 use crate::image_io::Channels;
 
 /// The samples of one pixel: one running [`Estimate`] per channel.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Zeroable)]
 pub struct PixelStats {
     /// Red, green and blue.
     pub channels: [Estimate; 3],
@@ -55,12 +55,15 @@ pub struct Film {
 }
 
 impl Film {
-    /// An empty film.
+    /// An empty film. Its pixels are allocated as zero bytes (an empty [`PixelStats`] is all
+    /// zeros), which the allocator takes from fresh pages of the system without writing
+    /// them: filling 72 bytes a pixel was 22 MB of writes at 640x480, on the main thread
+    /// before any sample.
     pub fn new(width: u32, height: u32) -> Self {
         Film {
             width,
             height,
-            pixels: vec![PixelStats::default(); width as usize * height as usize],
+            pixels: bytemuck::zeroed_vec(width as usize * height as usize),
         }
     }
 
@@ -146,6 +149,13 @@ impl Film {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A new film's zero bytes are empty pixels.
+    #[test]
+    fn a_new_film_is_empty() {
+        let film = Film::new(3, 2);
+        assert_eq!(film.pixels, vec![PixelStats::default(); 6]);
+    }
 
     /// Grey samples make the three channels one variable: the image mean's standard error is
     /// then that of one channel, not smaller by sqrt(3).
