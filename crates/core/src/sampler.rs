@@ -292,6 +292,22 @@ fn reverse(v: u32) -> u32 {
     }
 }
 
+/// `unit(reverse(v))`: the 24 bits [`unit`] keeps are the reversal of `v`'s low three
+/// bytes, so the lookup of its top byte is left out.
+#[inline]
+fn unit_reversed(v: u32) -> f32 {
+    if cfg!(target_arch = "x86_64") {
+        let t = &REVERSED_BYTES;
+        unit(
+            t[0][(v & 0xff) as usize]
+                | t[1][((v >> 8) & 0xff) as usize]
+                | t[2][((v >> 16) & 0xff) as usize],
+        )
+    } else {
+        unit(v.reverse_bits())
+    }
+}
+
 /// `REVERSED_BYTES[k][b]`: `b << 8k` with its bits reversed. Bit reversal is linear too: bit
 /// `k` goes to bit `31 - k`.
 static REVERSED_BYTES: [[u32; 256]; 4] = byte_tables(reversal_columns());
@@ -410,7 +426,7 @@ impl Sampler {
                 // sobol_0 is a reversal, so the scramble's own first reversal undoes it.
                 let h = self.dimension_hash();
                 let j = reverse(owen_hash(self.reversed_sample, h as u32));
-                unit(reverse(owen_hash(j, (h >> 32) as u32)))
+                unit_reversed(owen_hash(j, (h >> 32) as u32))
             }
         }
     }
@@ -444,7 +460,7 @@ impl Sampler {
                 let g = mix64(h);
                 let x = owen_hash(j, g as u32);
                 let y = owen_hash(sobol_1_reversed(j), (g >> 32) as u32);
-                Vec2::new(unit(reverse(x)), unit(reverse(y)))
+                Vec2::new(unit_reversed(x), unit_reversed(y))
             }
         }
     }
@@ -575,10 +591,12 @@ mod tests {
         let mut x = 0x0123_4567u32;
         for _ in 0..10_000 {
             assert_eq!(reverse(x), x.reverse_bits());
+            assert_eq!(unit_reversed(x), unit(x.reverse_bits()));
             x = x.wrapping_mul(0x9e37_79b9).wrapping_add(0x7f4a_7c15);
         }
         for k in 0..32 {
             assert_eq!(reverse(1 << k), 1 << (31 - k));
+            assert_eq!(unit_reversed(1 << k), unit((1u32 << k).reverse_bits()));
         }
     }
 
