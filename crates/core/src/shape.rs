@@ -187,7 +187,9 @@ impl Shape {
 
     /// [`Shape::sample_area`] with the shape's [`constants`](Shape::constants) given: the same
     /// sample, bit for bit.
-    #[inline]
+    // Always inlined: left a call, its `Sample<SurfacePoint>` went through memory and a light
+    // sample cost 248 instructions instead of 223 (callgrind, `cornell`).
+    #[inline(always)]
     pub fn sample_area_with(&self, c: &ShapeConstants, u: Vec2) -> Sample<SurfacePoint> {
         let value = match *self {
             Shape::Triangle { p0, e1, e2 } => {
