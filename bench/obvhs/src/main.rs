@@ -4,15 +4,15 @@
 //! (`/proc/thread-self/schedstat`), best of 7 passes over the ray set.
 //!
 //! Scenes: `cornell` (18 parallelograms, two triangles each for obvhs) and `mesh-1m` (the
-//! Cornell walls and light around a 1.0M-triangle sphere, as `cargo bench -p pt-core --bench
-//! rays` builds it). Rays: a camera ray through every pixel of a 256 x 256 image and a
-//! cosine-distributed continuation ray from each camera hit. Closest-hit and any-hit (each ray
+//! Cornell walls and light around a 1.0M-triangle sphere, `builtin::cornell_sphere_mesh`, as
+//! `cargo bench -p pt-core --bench rays` has it). Rays: a camera ray through every pixel of a
+//! 256 x 256 image and a cosine-distributed continuation ray from each camera hit. Closest-hit and any-hit (each ray
 //! cut at a random fraction 0 to 1.5 of its hit distance; obvhs stops at the first hit found).
 //! pt's closest-hit time includes building the `Hit` (its surface point); obvhs's only finds
 //! the distance, which favours obvhs slightly.
 //!
 //! Run with `just bvh-compare`.
-use glam::{Affine3A, Vec2, Vec3, Vec3A};
+use glam::{Vec2, Vec3, Vec3A};
 use obvhs::BvhBuildParams;
 use obvhs::cwbvh::CwBvh;
 use obvhs::cwbvh::builder::build_cwbvh_from_tris;
@@ -21,13 +21,9 @@ use obvhs::triangle::Triangle;
 use pt_core::builtin;
 use pt_core::camera::Camera;
 use pt_core::frame::Frame;
-use pt_core::light::Light;
-use pt_core::material::Material;
-use pt_core::mesh::TriangleMesh;
 use pt_core::sampling::square_to_cosine_hemisphere;
-use pt_core::scene::Emission;
 use pt_core::shape::Shape;
-use pt_core::{Ray, Rgb, Sampler, Scene, SceneBuilder};
+use pt_core::{Ray, Sampler, Scene};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -41,41 +37,6 @@ fn cpu_seconds() -> f64 {
         .and_then(|s| s.parse().ok())
         .unwrap_or(0.0);
     ns * 1e-9
-}
-
-/// The Cornell box's walls and light around a sphere of `2 rings^2` triangles.
-fn mesh_scene(rings: u32) -> Scene {
-    let cornell = builtin::cornell();
-    let mut b = SceneBuilder::new("mesh", cornell.camera);
-    let white = b.material(Material::diffuse(Rgb::splat(0.7)));
-    for (k, p) in cornell.prims.iter().enumerate() {
-        let Shape::Parallelogram { e1, e2, .. } = p.shape else {
-            continue;
-        };
-        let emission = cornell.lights.iter().find_map(|l| match l {
-            Light::Area {
-                prim,
-                le,
-                two_sided,
-            } if *prim as usize == k => Some(Emission {
-                le: *le,
-                two_sided: *two_sided,
-            }),
-            _ => None,
-        });
-        if (e1.length() > 1.9 && e2.length() > 1.9) || emission.is_some() {
-            b.shape(p.shape, white, emission);
-        }
-    }
-    let mesh = TriangleMesh::uv_sphere(rings, rings, 0.05).transformed(
-        &Affine3A::from_scale_rotation_translation(
-            Vec3::splat(0.55),
-            glam::Quat::from_rotation_y(0.4),
-            Vec3::new(0.0, -0.4, 0.0),
-        ),
-    );
-    b.mesh(&mesh, white, None);
-    b.build()
 }
 
 fn vec3a(v: Vec3) -> Vec3A {
@@ -172,7 +133,7 @@ fn obvhs_occluded(bvh: &CwBvh, tris: &[Triangle], ray: &ObvhsRay) -> bool {
 fn main() {
     for (name, rings) in [("cornell", None), ("mesh-1m", Some(708))] {
         let start = cpu_seconds();
-        let scene = rings.map_or_else(builtin::cornell, mesh_scene);
+        let scene = rings.map_or_else(builtin::cornell, |r| builtin::cornell_sphere_mesh(name, r));
         let pt_build = cpu_seconds() - start;
         let tris = triangles(&scene);
         let mut builds = Vec::new();

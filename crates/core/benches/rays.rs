@@ -2,10 +2,10 @@
 //! (`Scene::occluded`) queries per second on two scenes.
 //!
 //! - `cornell`: the built-in Cornell box (18 parallelograms).
-//! - `sphere-mesh`: the Cornell walls and light around `TriangleMesh::uv_sphere(256, 256, 0.05)`
-//!   (130k triangles).
-//! - `mesh-1m`: the same around `uv_sphere(708, 708, 0.05)` (1.0M triangles), the size where
-//!   the BVH's build time and memory traffic matter.
+//! - `sphere-mesh`: `builtin::cornell_sphere_mesh` with 256 rings, the Cornell walls and light
+//!   around `TriangleMesh::uv_sphere(256, 256, 0.05)` (130k triangles).
+//! - `mesh-1m`: the same with 708 rings (1.0M triangles), the size where the BVH's build time
+//!   and memory traffic matter.
 //!
 //! `bvh-build` times `Bvh::build` over the boxes of `mesh-1m`'s primitives (criterion reports
 //! primitives/s).
@@ -31,19 +31,15 @@
 
 use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{BenchmarkId, Criterion, Throughput};
-use glam::{Affine3A, Vec2, Vec3};
+use glam::Vec2;
 use pt_core::aabb::Aabb;
 use pt_core::builtin;
 use pt_core::bvh::Bvh;
 use pt_core::camera::Camera;
 use pt_core::frame::Frame;
 use pt_core::light::{Light, LightPoint};
-use pt_core::material::Material;
-use pt_core::mesh::TriangleMesh;
 use pt_core::sampling::square_to_cosine_hemisphere;
-use pt_core::scene::Emission;
-use pt_core::shape::Shape;
-use pt_core::{Hit, Ray, Rgb, Sampler, Scene, SceneBuilder};
+use pt_core::{Hit, Ray, Sampler, Scene};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -51,46 +47,6 @@ use std::time::Duration;
 const RES: u32 = 256;
 /// Seed of all random numbers.
 const SEED: u64 = 0x7261_7973;
-
-/// The Cornell box's walls and light around a bumpy sphere of `2 rings^2` triangles.
-fn sphere_mesh_scene(name: &str, rings: u32) -> Scene {
-    let cornell = builtin::cornell();
-    let mut b = SceneBuilder::new(name, cornell.camera);
-    let white = b.material(Material::diffuse(Rgb::splat(0.7)));
-    // The Cornell box's first six primitives in input order are the walls and the light;
-    // take every parallelogram spanning the box (walls) or emitting (light) from the built
-    // scene instead of relying on its BVH order.
-    for (k, p) in cornell.prims.iter().enumerate() {
-        let Shape::Parallelogram { e1, e2, .. } = p.shape else {
-            continue;
-        };
-        let emission = cornell.lights.iter().find_map(|l| match l {
-            Light::Area {
-                prim,
-                le,
-                two_sided,
-            } if *prim as usize == k => Some(Emission {
-                le: *le,
-                two_sided: *two_sided,
-            }),
-            _ => None,
-        });
-        let wall = e1.length() > 1.9 && e2.length() > 1.9;
-        if wall || emission.is_some() {
-            b.shape(p.shape, white, emission);
-        }
-    }
-    let mesh = TriangleMesh::uv_sphere(rings, rings, 0.05).transformed(
-        &Affine3A::from_scale_rotation_translation(
-            Vec3::splat(0.55),
-            glam::Quat::from_rotation_y(0.4),
-            Vec3::new(0.0, -0.4, 0.0),
-        ),
-    );
-    assert!(mesh.indices.len() >= rings as usize * rings as usize);
-    b.mesh(&mesh, white, None);
-    b.build()
-}
 
 /// The rays one benchmark scene is traced with.
 struct RaySet {
@@ -209,7 +165,7 @@ fn rays<M: Measurement>(c: &mut Criterion<M>) {
     let cornell = builtin::cornell();
     bench_scene(c, "cornell", &cornell);
     for (name, rings) in [("sphere-mesh", 256), ("mesh-1m", 708)] {
-        let mesh = sphere_mesh_scene(name, rings);
+        let mesh = builtin::cornell_sphere_mesh(name, rings);
         println!(
             "{name}: {} primitives, {} BVH nodes",
             mesh.prims.len(),

@@ -4,7 +4,7 @@ use crate::camera::CameraDesc;
 use crate::color::Rgb;
 use crate::light::Environment;
 use crate::material::{Material, Texture};
-use crate::mesh::{transform_shape, unit_cube_faces};
+use crate::mesh::{TriangleMesh, transform_shape, unit_cube_faces};
 use crate::params::{Kind, Param, ParamError, Params, Style};
 use crate::scene::{
     Emission, MaterialId, Placement, PlacementError, RenderDefaults, Scene, SceneBuilder,
@@ -277,6 +277,23 @@ fn add_box(b: &mut SceneBuilder, t: Affine3A, material: MaterialId) {
 pub fn cornell() -> Scene {
     let (mut b, white) = cornell_shell("cornell");
     cornell_boxes(&mut b, white);
+    b.build()
+}
+
+/// The walls and the light of [`cornell`] around a sphere of `2 rings^2` triangles (a UV
+/// sphere of radius 0.55 with a 5% bump) instead of the boxes: the large-mesh scene of the
+/// ray-tracing benchmarks (`cargo bench -p pt-core --bench rays`, `just bvh-compare`), named
+/// `name`. Not a built-in scene.
+pub fn cornell_sphere_mesh(name: &str, rings: u32) -> Scene {
+    let (mut b, white) = cornell_shell(name);
+    let mesh = TriangleMesh::uv_sphere(rings, rings, 0.05).transformed(
+        &Affine3A::from_scale_rotation_translation(
+            Vec3::splat(0.55),
+            Quat::from_rotation_y(0.4),
+            Vec3::new(0.0, -0.4, 0.0),
+        ),
+    );
+    b.mesh(&mesh, white, None);
     b.build()
 }
 
