@@ -19,7 +19,7 @@ use exr::prelude::*;
 use pt_core::Scene;
 use pt_core::estimate::Estimate;
 use pt_core::film::{Film, PixelStats};
-use pt_core::image_io::{Format, write_atomically};
+use pt_core::image_io::{Format, write_exr_layer};
 use pt_core::params::Params;
 use pt_core::render::RenderSettings;
 use std::collections::HashMap;
@@ -222,18 +222,7 @@ impl Part {
                 AttributeValue::Text(Text::from_bytes_unchecked(bytes)),
             );
         }
-        let layer = Layer::new(
-            (film.width as usize, film.height as usize),
-            attributes,
-            Encoding::FAST_LOSSLESS,
-            AnyChannels::sort(SmallVec::from_vec(list)),
-        );
-        let mut bytes = Vec::new();
-        Image::from_layer(layer)
-            .write()
-            .to_buffered(std::io::Cursor::new(&mut bytes))
-            .map_err(|e| anyhow::anyhow!("{}: EXR: {e}", path.display()))?;
-        write_atomically(path, &bytes)?;
+        write_exr_layer(path, (film.width, film.height), attributes, list)?;
         Ok(())
     }
 

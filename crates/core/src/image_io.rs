@@ -306,21 +306,12 @@ impl Channels {
                 AnyChannel::new(name.as_str(), FlatSamples::F32(values.clone()))
             })
             .collect();
-        let layer = Layer::new(
-            (self.width as usize, self.height as usize),
+        write_exr_layer(
+            path,
+            (self.width, self.height),
             LayerAttributes::default(),
-            Encoding::FAST_LOSSLESS,
-            AnyChannels::sort(SmallVec::from_vec(list)),
-        );
-        let mut bytes = Vec::new();
-        Image::from_layer(layer)
-            .write()
-            .to_buffered(std::io::Cursor::new(&mut bytes))
-            .map_err(|e| ImageError::Exr {
-                path: path.display().to_string(),
-                reason: e.to_string(),
-            })?;
-        write_atomically(path, &bytes)
+            list,
+        )
     }
 
     /// Reads every channel of the first layer of the EXR file at `path`.
@@ -346,6 +337,32 @@ impl Channels {
                 .collect(),
         })
     }
+}
+
+/// Writes one EXR layer of `size` (width, height) with `attributes` and `channels` (one
+/// value per pixel each, any sample type) to `path`, atomically, losslessly compressed.
+pub fn write_exr_layer(
+    path: &Path,
+    size: (u32, u32),
+    attributes: exr::meta::header::LayerAttributes,
+    channels: Vec<exr::image::AnyChannel<exr::image::FlatSamples>>,
+) -> Result<(), ImageError> {
+    use exr::prelude::*;
+    let layer = Layer::new(
+        (size.0 as usize, size.1 as usize),
+        attributes,
+        Encoding::FAST_LOSSLESS,
+        AnyChannels::sort(SmallVec::from_vec(channels)),
+    );
+    let mut bytes = Vec::new();
+    Image::from_layer(layer)
+        .write()
+        .to_buffered(std::io::Cursor::new(&mut bytes))
+        .map_err(|e| ImageError::Exr {
+            path: path.display().to_string(),
+            reason: e.to_string(),
+        })?;
+    write_atomically(path, &bytes)
 }
 
 /// Writes `bytes` to a temporary file beside `path`, then renames it over `path`.

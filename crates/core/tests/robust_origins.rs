@@ -22,7 +22,7 @@ use pt_core::light::LightPoint;
 use pt_core::sampling::square_to_uniform_sphere;
 use pt_core::shape::{Shape, ShapeHit};
 use pt_core::{Hit, Ray, Scene};
-use pt_testkit::random::{ShapeSizes, place, scene_of, shape, uniform, unit2, v3};
+use pt_testkit::random::{ShapeSizes, hit_at, place, scene_of, shape, uniform, unit2, v3};
 
 /// Shapes of size ~1 near the origin (scaled and moved by [`place`]): corners and centres in
 /// `[-1, 1)^3`, edges of length up to ~1.7.
@@ -152,20 +152,7 @@ fn find_hit(scene: &Scene, k: usize, spec: &PointSpec) -> Option<Hit> {
             };
             scene.intersect_prim(&Ray::new(from, (target - from).normalize()), k)
         }
-        PointSpec::Sampled { u } => {
-            let sp = shape.sample_area(*u).value;
-            Some(Hit {
-                t: 0.0,
-                p: sp.p,
-                ng: sp.n,
-                ns: sp.n,
-                uv: sp.uv,
-                error: sp.error,
-                prim: k as u32,
-                material: prim.material,
-                light: prim.light,
-            })
-        }
+        PointSpec::Sampled { u } => Some(hit_at(scene, k, &shape.sample_area(*u).value)),
     }
 }
 

@@ -33,7 +33,7 @@ use pt_core::sampling::square_to_uniform_sphere;
 use pt_core::scene::Emission;
 use pt_core::shape::{self, Shape, ShapeHit, SurfacePoint};
 use pt_core::{Hit, Ray, Rgb, Scene, SceneBuilder};
-use pt_testkit::random::place;
+use pt_testkit::random::{hit_at, place, query_camera};
 
 // ---------------------------------------------------------------------------------------------
 // Generators (floats from integers: proptest's float ranges can trip a debug assertion).
@@ -284,19 +284,8 @@ fn check_hit(scene: &Scene, ray: &Ray, hit: &Hit) -> Result<(), TestCaseError> {
     Ok(())
 }
 
-fn camera() -> CameraDesc {
-    CameraDesc {
-        from: Vec3::Z,
-        to: Vec3::ZERO,
-        up: Vec3::Y,
-        fov_deg: 40.0,
-        lens_radius: 0.0,
-        focus_distance: 1.0,
-    }
-}
-
 fn build(shapes: &[Shape]) -> Scene {
-    let mut b = SceneBuilder::new("stress", camera());
+    let mut b = SceneBuilder::new("stress", query_camera());
     let m = b.material(Material::diffuse(Rgb::splat(0.5)));
     for s in shapes {
         b.shape(*s, m, None);
@@ -322,22 +311,6 @@ fn scene_hit(scene: &Scene, ray: &Ray) -> Result<Option<Hit>, TestCaseError> {
         ),
     }
     Ok(hit)
-}
-
-/// A hit on a surface point found by area sampling, as integrators get from light sampling.
-fn hit_at(scene: &Scene, k: usize, sp: &SurfacePoint) -> Hit {
-    let prim = &scene.prims[k];
-    Hit {
-        t: 0.0,
-        p: sp.p,
-        ng: sp.n,
-        ns: sp.n,
-        uv: sp.uv,
-        error: sp.error,
-        prim: k as u32,
-        material: prim.material,
-        light: prim.light,
-    }
 }
 
 /// Checks a continuation ray spawned from `hit` on its own primitive: the origin is finite,
@@ -1194,7 +1167,7 @@ proptest! {
         select_u in uniform(0.0, 1.0),
     ) {
         let at = |v: Vec3| v * scale + offset;
-        let mut b = SceneBuilder::new("lights", camera());
+        let mut b = SceneBuilder::new("lights", query_camera());
         let grey = b.material(Material::diffuse(Rgb::splat(0.5)));
         let floor = Shape::Parallelogram { p0: at(Vec3::new(-3.0, 0.0, -3.0)), e1: Vec3::Z * 6.0 * scale, e2: Vec3::X * 6.0 * scale };
         b.shape(floor, grey, None);
@@ -1280,7 +1253,7 @@ proptest! {
 #[test]
 fn sample_light_next_to_a_tiny_light_gives_a_unit_direction() {
     let (center, radius) = (Vec3::Y, 1e-21f32);
-    let mut b = SceneBuilder::new("tiny-light", camera());
+    let mut b = SceneBuilder::new("tiny-light", query_camera());
     let m = b.material(Material::diffuse(Rgb::splat(0.5)));
     b.shape(
         Shape::Sphere { center, radius },
@@ -1326,7 +1299,7 @@ fn transform_shape_accepts_boxes_at_any_scale() {
 /// almost all of it.
 #[test]
 fn bright_large_light_does_not_make_the_builder_panic() {
-    let mut b = SceneBuilder::new("bright-large", camera());
+    let mut b = SceneBuilder::new("bright-large", query_camera());
     let m = b.material(Material::diffuse(Rgb::splat(0.5)));
     let s = 1e5;
     b.shape(

@@ -11,8 +11,8 @@ use proptest::prelude::*;
 use pt_core::camera::CameraDesc;
 use pt_core::glam::{Vec2, Vec3};
 use pt_core::material::Material;
-use pt_core::shape::Shape;
-use pt_core::{Rgb, Scene, SceneBuilder};
+use pt_core::shape::{Shape, SurfacePoint};
+use pt_core::{Hit, Rgb, Scene, SceneBuilder};
 
 /// A uniform float in `[lo, hi)` on a grid of `2^24` steps (proptest's own float ranges can
 /// trip a debug assertion in its sampler, so floats are made from integers).
@@ -109,19 +109,41 @@ pub fn place(s: &Shape, scale: f32, offset: Vec3) -> Shape {
     }
 }
 
-/// The scene `name` of `shapes` in the given order, all of one grey diffuse material, built
-/// with [`SceneBuilder`] (which reorders them into BVH leaf order) and without lights. Its
-/// camera looks from `+z` at the origin: such scenes are for ray queries, not for rendering.
-pub fn scene_of(name: &str, shapes: &[Shape]) -> Scene {
-    let camera = CameraDesc {
+/// A pinhole camera at `+z` looking at the origin (40 degrees), for scenes that tests query
+/// with rays of their own rather than render.
+pub fn query_camera() -> CameraDesc {
+    CameraDesc {
         from: Vec3::Z,
         to: Vec3::ZERO,
         up: Vec3::Y,
         fov_deg: 40.0,
         lens_radius: 0.0,
         focus_distance: 1.0,
-    };
-    let mut b = SceneBuilder::new(name, camera);
+    }
+}
+
+/// The hit at the surface point `sp` of primitive `k` of `scene` (found by area sampling,
+/// not by a ray: `t` is 0), as integrators get one from light sampling.
+pub fn hit_at(scene: &Scene, k: usize, sp: &SurfacePoint) -> Hit {
+    let prim = &scene.prims[k];
+    Hit {
+        t: 0.0,
+        p: sp.p,
+        ng: sp.n,
+        ns: sp.n,
+        uv: sp.uv,
+        error: sp.error,
+        prim: k as u32,
+        material: prim.material,
+        light: prim.light,
+    }
+}
+
+/// The scene `name` of `shapes` in the given order, all of one grey diffuse material, built
+/// with [`SceneBuilder`] (which reorders them into BVH leaf order) and without lights. Its
+/// camera looks from `+z` at the origin: such scenes are for ray queries, not for rendering.
+pub fn scene_of(name: &str, shapes: &[Shape]) -> Scene {
+    let mut b = SceneBuilder::new(name, query_camera());
     let m = b.material(Material::diffuse(Rgb::splat(0.5)));
     for s in shapes {
         b.shape(*s, m, None);
