@@ -104,15 +104,20 @@ fn plane_light_matches_the_polygon_formula() {
 /// `furnace-closed`: inside a closed sphere of albedo a emitting Le = 1, a path tracer with
 /// at most d bounces must give `(1 - a^(d+1)) / (1 - a)`, for d in {1, 2, 5, 50} and a in
 /// {0.5, 0.9}; direct lighting (and Whitted's tracer, which is direct lighting at diffuse
-/// surfaces) gives the first two terms, `1 + a`. The image mean of a 4x4 render at 256 spp.
+/// surfaces) gives the first two terms, `1 + a`. The image mean of a 4x4 render at 256 spp,
+/// and at 1024 spp for d = 50: there paths may run long before roulette, and an estimate whose
+/// weights can exceed 1 per bounce (path guiding's mixture weights `fr cos / q`) is heavy
+/// tailed, so that 4096 samples' standard error understates its spread (stage 6 at seed 0:
+/// 8.53 +- 0.29 against 9.95, and 9.99 at 16384 spp per pixel).
 #[test]
 fn closed_furnace_sums_the_bounces() {
     for a in [0.5f64, 0.9] {
         let scene = builtin::load(&format!("furnace-closed:albedo={a}")).expect("valid parameters");
         for d in [1u32, 2, 5, 50] {
             let full = known::closed_furnace_answer(a, d);
+            let spp = if d == 50 { 1024 } else { 256 };
             for_every_technique(&scene, d, &[Transport::Full], |what, t| {
-                check_mean(t, &scene, (4, 4, 256, 0), full, &format!("{what} a {a}"));
+                check_mean(t, &scene, (4, 4, spp, 0), full, &format!("{what} a {a}"));
             });
             let direct = [Transport::Direct, Transport::Specular];
             for_every_technique(&scene, d, &direct, |what, t| {

@@ -124,9 +124,16 @@ impl<T: Termination, D: DirectionSampler, R: Recorder> PathTracer<T, D, R> {
     }
     // ANCHOR_END: emission_weight
 
-    /// Direct light at `sp` from one light sample, weighted against the direction sampler.
+    /// Direct light at `sp` from one light sample, weighted against the direction sampler
+    /// (whose lookup there is `local`).
     #[inline]
-    fn direct(&self, scene: &Scene, sp: &ShadingPoint, sampler: &mut Sampler) -> Rgb {
+    fn direct(
+        &self,
+        scene: &Scene,
+        sp: &ShadingPoint,
+        local: D::Local,
+        sampler: &mut Sampler,
+    ) -> Rgb {
         let heuristic = Heuristic::Power;
         match self.sampling {
             Sampling::BsdfOnly => Rgb::BLACK,
@@ -141,7 +148,7 @@ impl<T: Termination, D: DirectionSampler, R: Recorder> PathTracer<T, D, R> {
                     &self.lights,
                     sp,
                     heuristic,
-                    |wi| directions.pdf(sp, wi),
+                    |wi| directions.pdf(sp, local, wi),
                     sampler,
                 )
             }
@@ -189,7 +196,8 @@ impl<T: Termination, D: DirectionSampler, R: Recorder> PathTracer<T, D, R> {
 
             // Add direct light by light sampling: beta * Ld.
             let sp = ShadingPoint::new(scene, hit, wo);
-            let ld = self.direct(scene, &sp, sampler);
+            let local = self.directions.local(&sp);
+            let ld = self.direct(scene, &sp, local, sampler);
             if !ld.is_black() {
                 let c = beta * ld;
                 self.recorder.radiance(&mut path, c);
@@ -197,7 +205,7 @@ impl<T: Termination, D: DirectionSampler, R: Recorder> PathTracer<T, D, R> {
             }
 
             // Sample the next direction and update the path throughput.
-            let Some(s) = self.directions.sample(&sp, sampler) else {
+            let Some(s) = self.directions.sample(&sp, local, sampler) else {
                 break;
             };
             self.recorder.vertex(&mut path, &sp, &s, beta);

@@ -39,12 +39,25 @@ impl Termination for NoTermination {
 // ANCHOR: direction_sampler
 /// How to choose the direction in which a path continues.
 pub trait DirectionSampler: Sync {
+    /// What the sampler looks up once per vertex for its `sample` and `pdf` there (path
+    /// guiding: the learned distribution at the point); `()` where there is nothing to look
+    /// up.
+    type Local: Copy;
+
+    /// The lookup at `sp`, which the loop makes once and hands to `sample` and `pdf`.
+    fn local(&self, sp: &ShadingPoint) -> Self::Local;
+
     /// Samples the next direction at `sp`; `weight` is `fr |cos| / pdf`.
-    fn sample(&self, sp: &ShadingPoint, sampler: &mut Sampler) -> Option<BsdfSample>;
+    fn sample(
+        &self,
+        sp: &ShadingPoint,
+        local: Self::Local,
+        sampler: &mut Sampler,
+    ) -> Option<BsdfSample>;
 
     /// Density in solid angle with which [`DirectionSampler::sample`] returns `wi` (0 for
     /// delta lobes): MIS weighs light samples against it.
-    fn pdf(&self, sp: &ShadingPoint, wi: Vec3) -> f32;
+    fn pdf(&self, sp: &ShadingPoint, local: Self::Local, wi: Vec3) -> f32;
 
     /// A short name for the integrator's name.
     fn name(&self) -> String;
@@ -56,14 +69,19 @@ pub trait DirectionSampler: Sync {
 pub struct BsdfDirections;
 
 impl DirectionSampler for BsdfDirections {
+    type Local = ();
+
     #[inline]
-    fn sample(&self, sp: &ShadingPoint, sampler: &mut Sampler) -> Option<BsdfSample> {
+    fn local(&self, _: &ShadingPoint) {}
+
+    #[inline]
+    fn sample(&self, sp: &ShadingPoint, _: (), sampler: &mut Sampler) -> Option<BsdfSample> {
         let u_lobe = sampler.next_1d();
         sp.bsdf.sample(sp.wo, u_lobe, sampler.next_2d())
     }
 
     #[inline]
-    fn pdf(&self, sp: &ShadingPoint, wi: Vec3) -> f32 {
+    fn pdf(&self, sp: &ShadingPoint, _: (), wi: Vec3) -> f32 {
         sp.bsdf.pdf(sp.wo, wi)
     }
 

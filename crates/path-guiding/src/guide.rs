@@ -55,7 +55,9 @@ impl Guide<'_> {
         if sp.bsdf.is_delta() {
             return None;
         }
-        let leaf = self.tree.leaf_at(sp.hit.p);
+        let leaf = self
+            .tree
+            .leaf_at(sp.hit.p, self.tree.class_of(sp.hit.ng, sp.wo));
         let l = &self.tree.leaves()[leaf];
         if !l.sampling.can_sample() {
             return None;
@@ -75,10 +77,24 @@ impl Guide<'_> {
 }
 
 impl DirectionSampler for Guide<'_> {
+    /// The spatial leaf at the vertex and the fraction `alpha` there, or `None` where the
+    /// BSDF alone is sampled.
+    type Local = Option<(usize, f32)>;
+
+    #[inline]
+    fn local(&self, sp: &ShadingPoint) -> Self::Local {
+        self.leaf(sp)
+    }
+
     // ANCHOR: guided_sample
     #[inline]
-    fn sample(&self, sp: &ShadingPoint, sampler: &mut Sampler) -> Option<BsdfSample> {
-        let Some((leaf, alpha)) = self.leaf(sp) else {
+    fn sample(
+        &self,
+        sp: &ShadingPoint,
+        local: Self::Local,
+        sampler: &mut Sampler,
+    ) -> Option<BsdfSample> {
+        let Some((leaf, alpha)) = local else {
             let u_lobe = sampler.next_1d();
             return sp.bsdf.sample(sp.wo, u_lobe, sampler.next_2d());
         };
@@ -110,9 +126,9 @@ impl DirectionSampler for Guide<'_> {
     // ANCHOR_END: guided_sample
 
     #[inline]
-    fn pdf(&self, sp: &ShadingPoint, wi: Vec3) -> f32 {
+    fn pdf(&self, sp: &ShadingPoint, local: Self::Local, wi: Vec3) -> f32 {
         let p_bsdf = sp.bsdf.pdf(sp.wo, wi);
-        match self.leaf(sp) {
+        match local {
             Some((leaf, alpha)) => alpha * p_bsdf + (1.0 - alpha) * self.guide_pdf(leaf, wi),
             None => p_bsdf,
         }
@@ -133,6 +149,8 @@ pub const MAX_VERTICES: usize = 16;
 struct Vertex {
     /// Its position.
     p: Vec3,
+    /// Its orientation class ([`SdTree::class_of`]).
+    class: u8,
     /// The direction it sampled.
     wi: Vec3,
     /// The density it was sampled with.
@@ -209,8 +227,10 @@ impl Recorder for GuideRecorder<'_> {
         if s.delta || s.weight.is_black() || path.len == MAX_VERTICES {
             return;
         }
+        let class = self.tree.class_of(sp.hit.ng, sp.wo);
         let mut v = Vertex {
             p: sp.hit.p,
+            class: class as u8,
             wi: s.wi,
             pdf: s.pdf,
             throughput: beta * s.weight,
@@ -219,7 +239,7 @@ impl Recorder for GuideRecorder<'_> {
             ..Vertex::default()
         };
         if self.fraction == Fraction::Learned {
-            let leaf = self.tree.leaf_at(sp.hit.p);
+            let leaf = self.tree.leaf_at(sp.hit.p, class);
             let sampling = &self.tree.leaves()[leaf].sampling;
             if sampling.can_sample() {
                 v.leaf = leaf as u32;
@@ -278,12 +298,14 @@ impl GuideRecorder<'_> {
             if !value.is_finite() {
                 continue;
             }
+            let class = usize::from(v.class);
             let leaf = match self.filter {
-                SpatialFilter::None => self.tree.leaf_at(v.p),
+                SpatialFilter::None => self.tree.leaf_at(v.p, class),
                 SpatialFilter::Stochastic => {
-                    let extent = self.tree.leaves()[self.tree.leaf_at(v.p)].extent;
+                    let extent = self.tree.leaves()[self.tree.leaf_at(v.p, class)].extent;
                     let u = Vec3::new(sampler.next_1d(), sampler.next_1d(), sampler.next_1d());
-                    self.tree.leaf_at(v.p + (u - Vec3::splat(0.5)) * extent)
+                    self.tree
+                        .leaf_at(v.p + (u - Vec3::splat(0.5)) * extent, class)
                 }
             };
             out.records.push(self.tree.record(leaf, v.wi, value));

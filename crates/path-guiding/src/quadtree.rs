@@ -12,10 +12,13 @@
 //! sum of recorded values. A quadrant is a leaf (constant density) or has a child node. The
 //! density is proportional to the recorded sums: a leaf cell of depth `d` (side `2^-d`)
 //! holding the sum `s` of a tree whose total is `S` has density `4^d s / S` on the square.
+//! Sampling and the density read each node's *shares*, its sums over its total (the
+//! probability of each quadrant), computed once when the tree is made.
 
 use russian_roulette::iterative_pt::pt_core::Sampler;
 use russian_roulette::iterative_pt::pt_core::glam::{Vec2, Vec3};
 use std::f32::consts::{FRAC_1_PI, PI};
+use std::mem::size_of;
 
 /// One node: four quadrants, each with its recorded sum and its child node (0: a leaf).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -84,14 +87,15 @@ pub const SQUARE_TO_SPHERE: f32 = 4.0 * PI;
 #[derive(Clone, Debug, PartialEq)]
 pub struct QuadTree {
     nodes: Vec<QuadNode>,
+    /// For each node, the probability of each of its quadrants: its sum over the node's
+    /// total (all 0 for an empty node).
+    shares: Vec<[f32; 4]>,
 }
 
 impl Default for QuadTree {
     /// One node of four empty leaf quadrants: nothing recorded, nothing to sample.
     fn default() -> Self {
-        QuadTree {
-            nodes: vec![QuadNode::default()],
-        }
+        QuadTree::with_shares(vec![QuadNode::default()])
     }
 }
 
@@ -110,7 +114,28 @@ impl QuadTree {
                 );
             }
         }
-        QuadTree { nodes }
+        QuadTree::with_shares(nodes)
+    }
+
+    /// The tree of `nodes`, with their shares.
+    fn with_shares(nodes: Vec<QuadNode>) -> Self {
+        let shares = nodes
+            .iter()
+            .map(|n| {
+                let total = n.total();
+                if total > 0.0 && total.is_finite() {
+                    n.sums.map(|s| s / total)
+                } else {
+                    [0.0; 4]
+                }
+            })
+            .collect();
+        QuadTree { nodes, shares }
+    }
+
+    /// Bytes the tree's nodes and shares take.
+    pub fn bytes(&self) -> usize {
+        self.nodes.len() * (size_of::<QuadNode>() + size_of::<[f32; 4]>())
     }
 
     /// The nodes, root first.
@@ -133,9 +158,10 @@ impl QuadTree {
         self.nodes[0].total()
     }
 
-    /// Whether the tree has a density to sample (something positive was recorded).
+    /// Whether the tree has a density to sample (something positive, and finite in total,
+    /// was recorded).
     pub fn can_sample(&self) -> bool {
-        self.total() > 0.0
+        self.shares[0].iter().any(|&share| share > 0.0)
     }
 
     /// The depth of the deepest node (the root has depth 1: its quadrants have side 1/2).
@@ -153,65 +179,71 @@ impl QuadTree {
     /// Draws a point of the unit square with the tree's density, returning it with its
     /// density on the square, or `None` if nothing was recorded.
     ///
-    /// From the root down, a quadrant is chosen with probability its sum over the node's
-    /// total (a fresh random number at every level, so that deep trees keep full precision);
-    /// in the leaf quadrant reached, the point is uniform. The density is the product over
-    /// the levels of `4 sums[i] / total`: each level picks a quarter of the area with
-    /// probability `sums[i] / total`.
+    /// From the root down, a quadrant is chosen with probability its share (a fresh random
+    /// number at every level, so that deep trees keep full precision); in the leaf quadrant
+    /// reached, the point is uniform. The density is the product over the levels of
+    /// `4 share`: each level picks a quarter of the area with probability `share`.
     pub fn sample(&self, sampler: &mut Sampler) -> Option<(Vec2, f32)> {
         // EXERCISE: quadtree_sample
-        let mut node = &self.nodes[0];
-        let (mut origin, mut size, mut pdf) = (Vec2::ZERO, 1.0f32, 1.0f32);
+        if self.shares[0].iter().all(|&share| share <= 0.0) {
+            return None; // nothing recorded
+        }
+        let (mut k, mut origin, mut size, mut pdf) = (0usize, Vec2::ZERO, 1.0f32, 1.0f32);
         loop {
-            let total = node.total();
-            if total.is_nan() || total <= 0.0 {
-                return None;
-            }
-            // The first quadrant whose running sum exceeds u total; rounding can push u past
-            // the last one, which then means the last quadrant of positive sum.
-            let u = sampler.next_1d() * total;
-            let mut running = 0.0;
-            let mut i = 4;
-            for (k, &s) in node.sums.iter().enumerate() {
-                if s > 0.0 {
-                    i = k;
-                    running += s;
+            let p = self.shares[k];
+            // The first quadrant whose running share exceeds u; rounding can push u past
+            // the last one, which then means the last quadrant of positive share.
+            let u = sampler.next_1d();
+            let (mut running, mut i) = (0.0, 0);
+            for (quad, &share) in p.iter().enumerate() {
+                if share > 0.0 {
+                    i = quad;
+                    running += share;
                     if u < running {
                         break;
                     }
                 }
             }
-            pdf *= 4.0 * node.sums[i] / total;
+            pdf *= 4.0 * p[i];
             size *= 0.5;
             origin += size * corner(i);
-            match node.children[i] {
-                0 => return Some((origin + size * sampler.next_2d(), pdf)),
-                c => node = &self.nodes[c as usize],
+            let child = self.nodes[k].children[i];
+            if child == 0 {
+                break; // a leaf quadrant
             }
+            k = child as usize;
         }
+        // Rounding of `origin + size u` can reach the cell's far edge, which belongs to the
+        // next cell (or, at `u = 1`, to no cell: the pole, where phi is lost).
+        let far = origin + Vec2::splat(size);
+        let point = origin + size * sampler.next_2d();
+        Some((
+            point.min(Vec2::new(far.x.next_down(), far.y.next_down())),
+            pdf,
+        ))
         // EXERCISE_END
     }
     // ANCHOR_END: quadtree_sample
 
     // ANCHOR: quadtree_pdf
     /// The density on the unit square with which [`QuadTree::sample`] draws `p`: the product
-    /// of `4 sums[i] / total` over the quadrants from the root down to the leaf holding `p`;
-    /// 0 where nothing was recorded.
+    /// of `4 share` over the quadrants from the root down to the leaf holding `p`; 0 where
+    /// nothing was recorded.
     pub fn pdf(&self, p: Vec2) -> f32 {
         // EXERCISE: quadtree_pdf
-        let mut node = &self.nodes[0];
-        let (mut p, mut pdf) = (p, 1.0f32);
+        let (mut k, mut p, mut pdf) = (0usize, p, 1.0f32);
         loop {
-            let total = node.total();
             let (i, inner) = quadrant(p);
-            if !(total > 0.0 && node.sums[i] > 0.0) {
+            let share = self.shares[k][i];
+            if share <= 0.0 {
                 return 0.0;
             }
-            pdf *= 4.0 * node.sums[i] / total;
-            match node.children[i] {
-                0 => return pdf,
-                c => (node, p) = (&self.nodes[c as usize], inner),
+            pdf *= 4.0 * share;
+            let child = self.nodes[k].children[i];
+            if child == 0 {
+                return pdf;
             }
+            (k, p) = (child as usize, inner);
         }
         // EXERCISE_END
     }
@@ -245,7 +277,7 @@ impl QuadTree {
         let total = self.total();
         let mut nodes = vec![QuadNode::default()];
         if !self.can_sample() {
-            return QuadTree { nodes };
+            return QuadTree::with_shares(nodes);
         }
         // (new node, shares of its four quadrants, the old node they came from, its depth)
         let root = &self.nodes[0];
@@ -266,7 +298,7 @@ impl QuadTree {
                 stack.push((child, child_shares, from, depth + 1));
             }
         }
-        QuadTree { nodes }
+        QuadTree::with_shares(nodes)
     }
 
     /// This tree's topology with the given sums of its leaf cells (`cells[4 k + i]` for
@@ -298,7 +330,7 @@ impl QuadTree {
                 children: n.children,
             })
             .collect();
-        QuadTree { nodes }
+        QuadTree::with_shares(nodes)
     }
 
     /// The leaf cells as `(lower-left corner, side, density on the square)`, for pictures.

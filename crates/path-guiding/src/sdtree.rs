@@ -15,12 +15,19 @@
 //! threshold `rho` ([`QuadTree::refined`]). After an iteration ([`SdTree::build`]) the
 //! building trees' sums become the sampling trees.
 //!
+//! Beyond the paper, the S-tree can be keyed by orientation as well as position
+//! ([`Orientation::Keyed`]): one binary tree over the cube for each of six classes of the
+//! normal on the side a path arrives from (its dominant axis and sign). The two sides of a
+//! thin wall, a floor and the ceiling above it, the three walls in a corner: their incident
+//! light comes from different hemispheres, and one leaf holding all of them learns a
+//! mixture in which most of each surface's guided samples point into the surface itself.
+//!
 //! A memory cap bounds everything the tree holds (both D-trees of every leaf, the building
 //! sums, the S-tree): a leaf is not split when its copy would not fit, and when the refined
 //! building trees would not fit, `rho` is doubled until they do.
 
 use crate::learn::FractionLearner;
-use crate::quadtree::{QuadNode, QuadTree, dir_to_square};
+use crate::quadtree::{QuadTree, dir_to_square};
 use russian_roulette::iterative_pt::pt_core::aabb::Aabb;
 use russian_roulette::iterative_pt::pt_core::glam::Vec3;
 use std::mem::size_of;
@@ -74,7 +81,8 @@ impl Leaf {
     /// Bytes the leaf's two D-trees and its building sums take.
     fn bytes(&self) -> usize {
         size_of::<Leaf>()
-            + (self.sampling.len() + self.building.len()) * size_of::<QuadNode>()
+            + self.sampling.bytes()
+            + self.building.bytes()
             + 4 * self.building.len() * size_of::<f64>()
     }
 }
@@ -104,6 +112,36 @@ pub struct Growth {
     pub memory: usize,
 }
 
+/// Whether the S-tree tells orientations apart.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Orientation {
+    /// One binary tree over space (the 2017 paper).
+    Ignored,
+    /// One binary tree over space for each of the [`ORIENTATIONS`] classes of the normal
+    /// facing the arriving path ([`orientation_class`]).
+    Keyed,
+}
+
+/// The number of orientation classes of [`Orientation::Keyed`].
+pub const ORIENTATIONS: usize = 6;
+
+/// The orientation class of a surface point with unit geometric normal `ng` reached from
+/// the side `wo` points to: the dominant axis of the normal on that side, and its sign
+/// (`2 axis + 1` if it points down the axis).
+#[inline]
+pub fn orientation_class(ng: Vec3, wo: Vec3) -> usize {
+    let n = if ng.dot(wo) < 0.0 { -ng } else { ng };
+    let a = n.abs();
+    let axis = if a.x >= a.y && a.x >= a.z {
+        0
+    } else if a.y >= a.z {
+        1
+    } else {
+        2
+    };
+    2 * axis + usize::from(n[axis] < 0.0)
+}
+
 /// The spatio-directional tree.
 #[derive(Clone, Debug)]
 pub struct SdTree {
@@ -111,7 +149,10 @@ pub struct SdTree {
     min: Vec3,
     /// The cube's edge length.
     size: f32,
-    /// The S-tree, root first.
+    /// The number of roots of the S-tree: one per orientation class
+    /// ([`Orientation::Keyed`]), or one. Root `c` is node `c`.
+    roots: usize,
+    /// The S-tree, roots first.
     nodes: Vec<SpatialNode>,
     /// The S-tree's leaves.
     leaves: Vec<Leaf>,
@@ -123,8 +164,9 @@ pub struct SdTree {
 
 impl SdTree {
     /// One leaf over the cube around `bounds` (enlarged by a thousandth so that points on the
-    /// scene's faces lie inside), with empty D-trees.
-    pub fn new(bounds: Aabb) -> Self {
+    /// scene's faces lie inside) for every orientation class `orientation` tells apart, with
+    /// empty D-trees.
+    pub fn new(bounds: Aabb, orientation: Orientation) -> Self {
         let (min, extent) = if bounds.is_empty() {
             (Vec3::splat(-1.0), Vec3::splat(2.0))
         } else {
@@ -132,13 +174,32 @@ impl SdTree {
         };
         let size = extent.max_element().max(1e-3) * 1.001;
         let min = min - Vec3::splat(0.0005 * size);
+        let roots = match orientation {
+            Orientation::Ignored => 1,
+            Orientation::Keyed => ORIENTATIONS,
+        };
         SdTree {
             min,
             size,
-            nodes: vec![SpatialNode::default()],
-            leaves: vec![Leaf::new(min, Vec3::splat(size))],
-            sums: vec![0.0; 4],
+            roots,
+            nodes: (0..roots as u32)
+                .map(|leaf| SpatialNode {
+                    leaf,
+                    ..SpatialNode::default()
+                })
+                .collect(),
+            leaves: vec![Leaf::new(min, Vec3::splat(size)); roots],
+            sums: vec![0.0; 4 * roots],
             rho: 0.0,
+        }
+    }
+
+    /// Whether the tree tells orientations apart.
+    pub fn orientation(&self) -> Orientation {
+        if self.roots == 1 {
+            Orientation::Ignored
+        } else {
+            Orientation::Keyed
         }
     }
 
@@ -157,12 +218,28 @@ impl SdTree {
         self.rho
     }
 
-    /// The index of the leaf whose box holds `p` (points outside the cube go to the nearest
-    /// leaf).
+    /// The class of a surface point with unit geometric normal `ng` reached from the side
+    /// `wo` points to, among those the tree tells apart: its [`orientation_class`], or 0 in
+    /// a tree of one class.
     #[inline]
-    pub fn leaf_at(&self, p: Vec3) -> usize {
+    pub fn class_of(&self, ng: Vec3, wo: Vec3) -> usize {
+        if self.roots == 1 {
+            0
+        } else {
+            orientation_class(ng, wo)
+        }
+    }
+
+    /// The index of the leaf whose box holds `p` in the tree of class `class` (from
+    /// [`SdTree::class_of`]). Points outside the cube go to the nearest leaf.
+    ///
+    /// # Panics
+    /// If `class` is not below the tree's number of classes.
+    #[inline]
+    pub fn leaf_at(&self, p: Vec3, class: usize) -> usize {
+        assert!(class < self.roots, "class {class} of {}", self.roots);
         let mut q = ((p - self.min) / self.size).clamp(Vec3::ZERO, Vec3::ONE);
-        let mut node = self.nodes[0];
+        let mut node = self.nodes[class];
         while node.child != 0 {
             let a = usize::from(node.axis);
             let x = 2.0 * q[a];
@@ -243,7 +320,7 @@ impl SdTree {
     /// trees twice the size of the sampling ones).
     fn split(&mut self, threshold: f64, memory: usize) {
         let mut used = self.memory();
-        let mut stack = vec![0usize];
+        let mut stack: Vec<usize> = (0..self.roots).collect();
         while let Some(n) = stack.pop() {
             let node = self.nodes[n];
             if node.child == 0 {
@@ -328,10 +405,13 @@ mod tests {
     use russian_roulette::iterative_pt::pt_core::glam::Vec2;
 
     fn unit() -> SdTree {
-        SdTree::new(Aabb {
-            min: Vec3::ZERO,
-            max: Vec3::ONE,
-        })
+        SdTree::new(
+            Aabb {
+                min: Vec3::ZERO,
+                max: Vec3::ONE,
+            },
+            Orientation::Ignored,
+        )
     }
 
     const GROWTH: Growth = Growth {
@@ -364,7 +444,7 @@ mod tests {
                 (k % 5) as f32 / 5.0 + 0.02,
                 (k % 11) as f32 / 11.0 + 0.03,
             );
-            let l = &t.leaves()[t.leaf_at(p)];
+            let l = &t.leaves()[t.leaf_at(p, 0)];
             assert!(
                 (p - l.min).min_element() >= 0.0 && (l.min + l.extent - p).min_element() >= 0.0
             );
@@ -417,7 +497,7 @@ mod tests {
                             (k % 47) as f32 / 47.0,
                         ));
                         let p = Vec3::new((k % 13) as f32 / 13.0, 0.5, (k % 3) as f32 / 3.0);
-                        t.record(t.leaf_at(p), w, 1.0 + (k % 5) as f32)
+                        t.record(t.leaf_at(p, 0), w, 1.0 + (k % 5) as f32)
                     })
                     .collect();
                 t.merge(&records);

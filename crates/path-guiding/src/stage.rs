@@ -2,7 +2,7 @@
 
 use crate::guide::{Fraction, SpatialFilter};
 use crate::learn::MIN_FRACTION;
-use crate::sdtree::Growth;
+use crate::sdtree::{Growth, Orientation};
 use crate::technique::{Combine, PathGuiding, Training};
 use russian_roulette::iterative_pt::pt_core::Scene;
 use russian_roulette::iterative_pt::pt_core::light::LightSelect;
@@ -12,14 +12,16 @@ use russian_roulette::iterative_pt::pt_core::technique::{Stage, StageError, Tech
 use russian_roulette::iterative_pt::{SAMPLING, sampling};
 use russian_roulette::{MAX_DEPTH, RR, RR_MIN_DEPTH, Rule, roulette};
 
-/// `--rr-min-depth` of stage 6: stage 5's parameter with roulette from the fifth bounce, as
-/// in the paper's reference implementation (Mitsuba's `rr_depth` 5). Throughput roulette
-/// right after a guided bounce ends the very paths the guide sent towards the light: their
-/// `beta` is small there because the mixture density `q` is large, so `q_rr = 1 - beta`
-/// takes back what the guide gained (measured in lecture 6).
+/// `--rr-min-depth` of stage 6: stage 5's parameter with roulette from the ninth bounce.
+/// Throughput roulette right after a guided bounce ends the very paths the guide sent
+/// towards the light: their `beta` is small there because the mixture density `q` is large,
+/// so `q_rr = 1 - beta` takes back what the guide gained. The paper's implementation starts
+/// roulette at the fifth bounce (Mitsuba's `rr_depth` 5, `--rr-min-depth 4`); measured in
+/// lecture 6, the ninth gives 0.77 and 0.68 times its relMSE at equal time on `two-rooms`
+/// and `cornell-ceiling`, and the same on `cornell`.
 pub const GUIDED_RR_MIN_DEPTH: Param = Param {
-    default: "4",
-    help: "the first N bounces of a path never end by roulette (4 in path guiding, as the paper's Mitsuba implementation: roulette on the throughput just after a guided bounce undoes the guide)",
+    default: "8",
+    help: "the first N bounces of a path never end by roulette (8 in path guiding: roulette on the throughput just after a guided bounce undoes the guide; see lecture 6)",
     ..RR_MIN_DEPTH
 };
 
@@ -46,6 +48,14 @@ pub const SPATIAL_FILTER: Param = Param {
     kind: Kind::Choice(&["none", "stochastic"]),
     default: "none",
     help: "records go to the vertex's leaf, or to the leaf of the vertex jittered within a box of its leaf's size (stochastic)",
+};
+
+/// `--orientations`: whether the S-tree tells surface orientations apart.
+pub const ORIENTATIONS: Param = Param {
+    name: "orientations",
+    kind: Kind::Choice(&["ignored", "keyed"]),
+    default: "ignored",
+    help: "ignored: one spatial tree (the paper); keyed: one per class of the normal facing the path (its dominant axis and sign), so that the two sides of a wall, a floor and the ceiling, the walls of a corner learn apart (less variance per sample, but longer paths: see lecture 6)",
 };
 
 /// `--iterations`: which iterations make the image.
@@ -113,6 +123,7 @@ pub const STAGE: Stage = Stage {
         GUIDED_RR_MIN_DEPTH,
         BSDF_FRACTION,
         SPATIAL_FILTER,
+        ORIENTATIONS,
         ITERATIONS,
         PASS_SPP,
         SPATIAL_THRESHOLD,
@@ -122,7 +133,7 @@ pub const STAGE: Stage = Stage {
         "",
         "--sampling bsdf",
         "--bsdf-fraction learn --spatial-filter stochastic --pass-spp 1",
-        "--iterations last",
+        "--iterations last --orientations keyed",
     ],
     build,
 };
@@ -156,6 +167,10 @@ pub fn path_guiding(params: &Params, scene: &Scene) -> Result<PathGuiding, Stage
             },
             fraction,
             filter,
+            orientation: match params.text(ORIENTATIONS.name) {
+                "keyed" => Orientation::Keyed,
+                _ => Orientation::Ignored,
+            },
             combine: match params.text(ITERATIONS.name) {
                 "last" => Combine::Last,
                 "weighted" => Combine::Weighted,

@@ -2,7 +2,7 @@
 //! doubling length, each sampling from the SD-tree the previous one built.
 
 use crate::guide::{Fraction, Guide, GuideRecorder, SpatialFilter, TileRecords};
-use crate::sdtree::{Growth, SdTree};
+use crate::sdtree::{Growth, Orientation, SdTree};
 use russian_roulette::Roulette;
 use russian_roulette::iterative_pt::PathTracer;
 use russian_roulette::iterative_pt::Sampling;
@@ -34,6 +34,8 @@ pub struct Training {
     pub fraction: Fraction,
     /// Where records go.
     pub filter: SpatialFilter,
+    /// Whether the S-tree tells the orientations of surfaces apart.
+    pub orientation: Orientation,
     /// Which iterations' samples make the image.
     pub combine: Combine,
 }
@@ -218,7 +220,7 @@ impl PathGuiding {
         let renderer = Renderer::new(scene, settings);
         let t = &self.training;
         let pass_spp = t.pass_spp.max(1);
-        let mut tree = SdTree::new(scene.bounds());
+        let mut tree = SdTree::new(scene.bounds(), t.orientation);
         let mut stats = RenderStats::default();
         let mut film = Film::new(settings.width, settings.height);
         // Combine::Weighted: the last iterations' films.

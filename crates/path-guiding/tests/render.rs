@@ -40,12 +40,12 @@ fn detail(r: &Render, name: &str) -> f64 {
 }
 
 /// The variants the tests render: the paper's guide with the stage's defaults (every
-/// iteration's samples in the image, roulette from the fifth bounce), and the learned
+/// iteration's samples in the image, roulette from the ninth bounce), and the learned
 /// fraction with the stochastic filter at one sample per pass, its image made of every
-/// iteration.
+/// iteration, in spatial trees keyed by orientation.
 const VARIANTS: [&str; 2] = [
     "--spatial-threshold 500",
-    "--spatial-threshold 500 --bsdf-fraction learn --spatial-filter stochastic --pass-spp 1 --iterations all",
+    "--spatial-threshold 500 --bsdf-fraction learn --spatial-filter stochastic --pass-spp 1 --iterations all --orientations keyed",
 ];
 
 /// Closed forms after training: `furnace` (a diffuse sphere of albedo 0.8 under a constant

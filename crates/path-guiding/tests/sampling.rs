@@ -22,7 +22,7 @@ use path_guiding::pt_core::aabb::Aabb;
 use path_guiding::pt_core::glam::{Vec2, Vec3};
 use path_guiding::pt_core::shape::Shape;
 use path_guiding::quadtree::square_to_dir;
-use path_guiding::sdtree::{Growth, SdTree};
+use path_guiding::sdtree::{Growth, Orientation, SdTree};
 use pt_testkit::chi2::{Drawn, Radial, Report, Setup, SphereChart, chi2_2d};
 use pt_testkit::random::scene_of;
 use pt_testkit::sidak_alpha;
@@ -40,10 +40,13 @@ const RES: usize = 32;
 /// records of `f(w) = 20 exp(12 (w . d - 1)) + 0.1` on a 97 x 89 grid of the square
 /// (`d` a fixed direction), with the paper's `rho = 0.01` and a depth cap of 5.
 fn learned_tree() -> SdTree {
-    let mut tree = SdTree::new(Aabb {
-        min: Vec3::ZERO,
-        max: Vec3::ONE,
-    });
+    let mut tree = SdTree::new(
+        Aabb {
+            min: Vec3::ZERO,
+            max: Vec3::ONE,
+        },
+        Orientation::Ignored,
+    );
     let growth = Growth {
         rho: 0.01,
         max_depth: 5,
@@ -158,8 +161,12 @@ fn guided_mixture_passes_chi_square_and_integrates_to_one() {
             &name,
             &world_chart(),
             Setup::new((RES, RES), N, seed),
-            |s| guide.sample(&sp, s).map(|b| Drawn::with_pdf(b.wi, b.pdf)),
-            |w| guide.pdf(&sp, w),
+            |s| {
+                guide
+                    .sample(&sp, guide.local(&sp), s)
+                    .map(|b| Drawn::with_pdf(b.wi, b.pdf))
+            },
+            |w| guide.pdf(&sp, guide.local(&sp), w),
         );
         finish(report);
     }

@@ -291,13 +291,20 @@ fn pictures(
 ) -> Result<(), CliError> {
     let (w, h) = (settings.width, settings.height);
     let camera = Camera::new(&scene.camera, w, h);
-    let first_hit = |x: f32, y: f32| scene.intersect(&camera.ray(Vec2::new(x, y), Vec2::ZERO));
+    // The first hit of the camera ray through (x, y), and the leaf it falls in.
+    let first_hit = |x: f32, y: f32| {
+        let ray = camera.ray(Vec2::new(x, y), Vec2::ZERO);
+        scene.intersect(&ray).map(|hit| {
+            let class = tree.class_of(hit.ng, -ray.d);
+            (hit, tree.leaf_at(hit.p, class))
+        })
+    };
     let mut leaves = vec![0.0f32; 3 * (w * h) as usize];
     for y in 0..h {
         for x in 0..w {
-            if let Some(hit) = first_hit(x as f32 + 0.5, y as f32 + 0.5) {
+            if let Some((hit, leaf)) = first_hit(x as f32 + 0.5, y as f32 + 0.5) {
                 let shade = 0.4 + 0.6 * hit.ns.dot(Vec3::new(0.3, 0.8, 0.5).normalize()).abs();
-                let c = leaf_colour(tree.leaf_at(hit.p));
+                let c = leaf_colour(leaf);
                 let i = 3 * (y * w + x) as usize;
                 for ch in 0..3 {
                     // PNG output is sRGB: linear values.
@@ -317,10 +324,10 @@ fn pictures(
                 }
             }
         }
-        let Some(hit) = first_hit(px as f32 + 0.5, py as f32 + 0.5) else {
+        let Some((_, leaf)) = first_hit(px as f32 + 0.5, py as f32 + 0.5) else {
             continue;
         };
-        let q = &tree.leaves()[tree.leaf_at(hit.p)].sampling;
+        let q = &tree.leaves()[leaf].sampling;
         dtree_picture(q).write(&dir.join(format!("{}-dtree-{k}.png", scene.name)), 0.0)?;
     }
     RgbImage {
