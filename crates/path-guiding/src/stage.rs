@@ -17,8 +17,8 @@ use russian_roulette::{MAX_DEPTH, RR, RR_MIN_DEPTH, Rule, roulette};
 /// towards the light: their `beta` is small there because the mixture density `q` is large,
 /// so `q_rr = 1 - beta` takes back what the guide gained. The paper's implementation starts
 /// roulette at the fifth bounce (Mitsuba's `rr_depth` 5, `--rr-min-depth 4`); measured in
-/// lecture 6, the ninth gives 0.77 and 0.68 times its relMSE at equal time on `two-rooms`
-/// and `cornell-ceiling`, and the same on `cornell`.
+/// lecture 6, the ninth gives 0.85, 0.88 and 0.91 times its relMSE at equal time on
+/// `two-rooms`, `cornell-ceiling` and `cornell`.
 pub const GUIDED_RR_MIN_DEPTH: Param = Param {
     default: "8",
     help: "the first N bounces of a path never end by roulette (8 in path guiding: roulette on the throughput just after a guided bounce undoes the guide; see lecture 6)",
