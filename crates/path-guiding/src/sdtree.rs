@@ -194,15 +194,6 @@ impl SdTree {
         }
     }
 
-    /// Whether the tree tells orientations apart.
-    pub fn orientation(&self) -> Orientation {
-        if self.roots == 1 {
-            Orientation::Ignored
-        } else {
-            Orientation::Keyed
-        }
-    }
-
     /// The leaves.
     pub fn leaves(&self) -> &[Leaf] {
         &self.leaves
@@ -449,6 +440,34 @@ mod tests {
                 (p - l.min).min_element() >= 0.0 && (l.min + l.extent - p).min_element() >= 0.0
             );
         }
+    }
+
+    /// Orientation classes: the dominant axis and sign of the normal on the side the path
+    /// came from (so both sides of a two-sided wall differ, and a normal facing away from the
+    /// path is flipped first); a keyed tree sends the two sides of a wall to different
+    /// leaves, and a tree of one class ignores them.
+    #[test]
+    fn orientations_key_the_leaves() {
+        let wall = Vec3::Z;
+        assert_eq!(orientation_class(wall, Vec3::new(0.1, 0.2, 1.0)), 4);
+        assert_eq!(orientation_class(wall, Vec3::new(0.1, 0.2, -1.0)), 5);
+        assert_eq!(orientation_class(Vec3::new(0.6, -0.8, 0.0), Vec3::Y), 2);
+        assert_eq!(orientation_class(Vec3::X, Vec3::X), 0);
+        let (ng, p) = (wall, Vec3::splat(0.5));
+        let (front, back) = (Vec3::Z, -Vec3::Z);
+        let keyed = SdTree::new(
+            Aabb {
+                min: Vec3::ZERO,
+                max: Vec3::ONE,
+            },
+            Orientation::Keyed,
+        );
+        assert_eq!(keyed.leaves().len(), ORIENTATIONS);
+        let (a, b) = (keyed.class_of(ng, front), keyed.class_of(ng, back));
+        assert_ne!(keyed.leaf_at(p, a), keyed.leaf_at(p, b));
+        let one = unit();
+        assert_eq!(one.class_of(ng, front), 0);
+        assert_eq!(one.class_of(ng, back), 0);
     }
 
     /// What is recorded becomes the sampling distribution: all records in one direction
