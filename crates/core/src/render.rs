@@ -319,7 +319,7 @@ impl Renderer {
     where
         S: Send,
         N: Fn() -> S + Sync,
-        L: Fn(&mut S, &Ray, &mut Sampler) -> Rgb + Sync,
+        L: Fn(&mut S, usize, &Ray, &mut Sampler) -> Rgb + Sync,
     {
         self.pass_where(film, samples, None, new_tile, li, &|_| tile_done())
     }
@@ -339,7 +339,7 @@ impl Renderer {
     where
         S: Send,
         N: Fn() -> S + Sync,
-        L: Fn(&mut S, &Ray, &mut Sampler) -> Rgb + Sync,
+        L: Fn(&mut S, usize, &Ray, &mut Sampler) -> Rgb + Sync,
     {
         self.pass_where(film, samples, None, new_tile, li, tile_done)
     }
@@ -347,8 +347,8 @@ impl Renderer {
     /// Adds samples `samples` (indices, the same in every pixel) to the pixels of `film` that
     /// `active` marks (row-major, one flag per pixel; `None`: every pixel).
     ///
-    /// Each tile gets a fresh state from `new_tile`; `li(state, ray, sampler)` estimates the
-    /// radiance along a camera ray; the tiles' states are returned in tile order (row-major),
+    /// Each tile gets a fresh state from `new_tile`; `li(state, pixel, ray, sampler)` estimates
+    /// the radiance along a camera ray through pixel `pixel` (its row-major index); the tiles' states are returned in tile order (row-major),
     /// so merging them in that order is deterministic. `tile_done` is shown each finished
     /// tile's pixels.
     ///
@@ -366,7 +366,7 @@ impl Renderer {
     where
         S: Send,
         N: Fn() -> S + Sync,
-        L: Fn(&mut S, &Ray, &mut Sampler) -> Rgb + Sync,
+        L: Fn(&mut S, usize, &Ray, &mut Sampler) -> Rgb + Sync,
     {
         let s = &self.settings;
         assert_eq!((film.width, film.height), (s.width, s.height), "film size");
@@ -417,7 +417,7 @@ impl Renderer {
                                     Vec2::ZERO
                                 };
                                 let ray = self.camera.ray(film_pos, u_lens);
-                                let l = li(&mut state, &ray, &mut sampler);
+                                let l = li(&mut state, pixel_index as usize, &ray, &mut sampler);
                                 if l.is_finite() {
                                     px.add(l);
                                 } else {
@@ -537,7 +537,7 @@ pub fn render_observed<I: Integrator + ?Sized>(
             done..done + n,
             active.as_deref(),
             || (),
-            |_, ray, sampler| integrator.li(ray, scene, sampler),
+            |_, _, ray, sampler| integrator.li(ray, scene, sampler),
             &tile_done,
         );
         stats.rays += pass.rays;
@@ -583,7 +583,7 @@ mod tests {
                     &mut film,
                     samples,
                     || (),
-                    |_, ray, sampler| integrator.li(ray, &scene, sampler),
+                    |_, _, ray, sampler| integrator.li(ray, &scene, sampler),
                     &|| {},
                 );
             }
@@ -740,7 +740,7 @@ mod tests {
             &mut film,
             0..1,
             || None,
-            |first: &mut Option<Vec2>, ray, _| {
+            |first: &mut Option<Vec2>, _, ray, _| {
                 first.get_or_insert(Vec2::new(ray.d.x, ray.d.y));
                 Rgb::BLACK
             },

@@ -159,8 +159,16 @@ impl<T: Termination, D: DirectionSampler, R: Recorder> PathTracer<T, D, R> {
 impl<T: Termination, D: DirectionSampler, R: Recorder> PathTracer<T, D, R> {
     // ANCHOR: path_loop
     /// One path from `camera_ray`: its radiance estimate, and what the recorder recorded
-    /// along it.
-    pub fn trace(&self, camera_ray: &Ray, scene: &Scene, sampler: &mut Sampler) -> (Rgb, R::Path) {
+    /// along it. `pixel` is an estimate of the value of the path's pixel from earlier
+    /// samples, if there is one, against which roulette may weigh what the path can still
+    /// bring ([`Termination::q`]'s `expected`).
+    pub fn trace(
+        &self,
+        camera_ray: &Ray,
+        pixel: Option<f32>,
+        scene: &Scene,
+        sampler: &mut Sampler,
+    ) -> (Rgb, R::Path) {
         let mut l = Rgb::BLACK;
         let mut beta = Rgb::WHITE;
         let mut eta_scale = 1.0;
@@ -219,7 +227,11 @@ impl<T: Termination, D: DirectionSampler, R: Recorder> PathTracer<T, D, R> {
             if beta.is_black() {
                 break;
             }
-            if let Some(q) = self.termination.q(depth, beta, eta_scale) {
+            let expected = pixel.and_then(|i| {
+                let li = self.directions.incident(&sp, local, s.wi)?;
+                Some(beta.average() * li / i)
+            });
+            if let Some(q) = self.termination.q(depth, beta, eta_scale, expected) {
                 if sampler.next_1d() < q {
                     break;
                 }
@@ -245,6 +257,6 @@ impl<T: Termination, D: DirectionSampler, R: Recorder> Integrator for PathTracer
     }
 
     fn li(&self, ray: &Ray, scene: &Scene, sampler: &mut Sampler) -> Rgb {
-        self.trace(ray, scene, sampler).0
+        self.trace(ray, None, scene, sampler).0
     }
 }

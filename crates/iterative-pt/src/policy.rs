@@ -13,8 +13,11 @@ pub trait Termination: Sync {
     /// (bounces so far) with throughput `beta`, or `None` to play no roulette there (then no
     /// random number is drawn). The loop ends the path with probability `q` and divides the
     /// survivors' `beta` by `1 - q`. `eta_scale` is the product of the squared relative
-    /// indices crossed, which `beta` contains as `1 / eta^2` factors.
-    fn q(&self, depth: u32, beta: Rgb, eta_scale: f32) -> Option<f32>;
+    /// indices crossed, which `beta` contains as `1 / eta^2` factors. `expected`, where the
+    /// direction sampler has learned the radiance `Li` arriving along the direction just
+    /// taken and the path an estimate `I` of its pixel, is the path's expected contribution
+    /// relative to its pixel, `r = beta Li / I` (channel averages); `None` elsewhere.
+    fn q(&self, depth: u32, beta: Rgb, eta_scale: f32, expected: Option<f32>) -> Option<f32>;
 
     /// A short name for the integrator's name.
     fn name(&self) -> String;
@@ -27,7 +30,7 @@ pub struct NoTermination;
 
 impl Termination for NoTermination {
     #[inline]
-    fn q(&self, _: u32, _: Rgb, _: f32) -> Option<f32> {
+    fn q(&self, _: u32, _: Rgb, _: f32, _: Option<f32>) -> Option<f32> {
         None
     }
 
@@ -58,6 +61,14 @@ pub trait DirectionSampler: Sync {
     /// Density in solid angle with which [`DirectionSampler::sample`] returns `wi` (0 for
     /// delta lobes): MIS weighs light samples against it.
     fn pdf(&self, sp: &ShadingPoint, local: Self::Local, wi: Vec3) -> f32;
+
+    /// The sampler's learned estimate of the radiance arriving at `sp` along `wi` (averaged
+    /// over the channels), for roulette that weighs what a path can still bring; `None`
+    /// where it has learned nothing (the default: BSDF sampling learns nothing).
+    #[inline]
+    fn incident(&self, _sp: &ShadingPoint, _local: Self::Local, _wi: Vec3) -> Option<f32> {
+        None
+    }
 
     /// A short name for the integrator's name.
     fn name(&self) -> String;

@@ -134,6 +134,19 @@ impl DirectionSampler for Guide<'_> {
         }
     }
 
+    /// `Li(wi) ≈ (∫ Li dω) p_guide(wi)`: the leaf's mean record ([`Leaf::radiance`]) spread
+    /// over the sphere as its sampling tree is. `None` where the BSDF alone is sampled, and
+    /// where the tree has learned no light from `wi` (its cell got no records, or only
+    /// zeros): no estimate, not an estimate of zero.
+    ///
+    /// [`Leaf::radiance`]: crate::sdtree::Leaf::radiance
+    #[inline]
+    fn incident(&self, _sp: &ShadingPoint, local: Self::Local, wi: Vec3) -> Option<f32> {
+        let (leaf, _) = local?;
+        let li = self.tree.leaves()[leaf].radiance * self.guide_pdf(leaf, wi);
+        (li > 0.0).then_some(li)
+    }
+
     fn name(&self) -> String {
         self.fraction.name()
     }

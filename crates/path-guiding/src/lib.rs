@@ -21,6 +21,7 @@
 pub mod guide;
 pub mod learn;
 pub mod quadtree;
+pub mod roulette;
 pub mod sdtree;
 mod stage;
 pub mod technique;
@@ -32,7 +33,7 @@ pub use russian_roulette::iterative_pt;
 pub use russian_roulette::iterative_pt::pt_core;
 pub use sdtree::SdTree;
 pub use stage::{
-    BSDF_FRACTION, DTREE_MAX_DEPTH, GUIDED_RR_MIN_DEPTH, GUIDING_MEMORY, ITERATIONS, PASS_SPP, RHO,
-    SPATIAL_FILTER, SPATIAL_THRESHOLD, STAGE, parse_fraction, path_guiding,
+    BSDF_FRACTION, DTREE_MAX_DEPTH, GUIDED_RR, GUIDED_RR_MIN_DEPTH, GUIDING_MEMORY, ITERATIONS,
+    PASS_SPP, RHO, SPATIAL_FILTER, SPATIAL_THRESHOLD, STAGE, parse_fraction, path_guiding,
 };
 pub use technique::{Combine, Iteration, PathGuiding, Training, WEIGHTED_ITERATIONS};

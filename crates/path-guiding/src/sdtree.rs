@@ -58,6 +58,10 @@ pub struct Leaf {
     offset: usize,
     /// Records it received in the last finished iteration (halved when it is split).
     pub records: f64,
+    /// The mean of those records' values, `Li / pdf`: an estimate of the incident radiance
+    /// integrated over the sphere, `∫ Li dω`, in the leaf (kept by both halves of a split).
+    /// The sampling tree's density times it estimates `Li(ω)` itself.
+    pub radiance: f32,
     /// Records received so far in this iteration.
     recording: u64,
     /// The learned BSDF-sampling fraction.
@@ -73,6 +77,7 @@ impl Leaf {
             building: QuadTree::default(),
             offset: 0,
             records: 0.0,
+            radiance: 0.0,
             recording: 0,
             fraction: FractionLearner::default(),
         }
@@ -369,13 +374,19 @@ impl SdTree {
     }
 
     /// Ends an iteration: every leaf's building tree with its sums becomes its sampling
-    /// tree, and its records this iteration its count for the next split.
+    /// tree, its records this iteration its count for the next split, and their mean value
+    /// its [`Leaf::radiance`].
     pub fn build(&mut self) {
         for l in &mut self.leaves {
             let cells = &self.sums[l.offset..l.offset + 4 * l.building.len()];
             l.sampling = l.building.with_sums(cells);
             l.building = QuadTree::default();
             l.records = l.recording as f64;
+            l.radiance = if l.recording > 0 {
+                (cells.iter().sum::<f64>() / l.records) as f32
+            } else {
+                0.0
+            };
             l.recording = 0;
         }
         self.sums = Vec::new();
@@ -482,6 +493,7 @@ mod tests {
         t.build();
         let s = &t.leaves()[0].sampling;
         assert_eq!(s.total(), 200.0);
+        assert_eq!(t.leaves()[0].radiance, 2.0, "the mean record");
         assert!(
             s.pdf(dir_to_square(up)) == 4.0,
             "one quadrant of the root holds it all"

@@ -2,6 +2,7 @@
 
 use crate::guide::{Fraction, SpatialFilter};
 use crate::learn::MIN_FRACTION;
+use crate::roulette::GuidedRoulette;
 use crate::sdtree::{Growth, Orientation};
 use crate::technique::{Combine, PathGuiding, Training};
 use russian_roulette::iterative_pt::pt_core::Scene;
@@ -24,6 +25,31 @@ pub const GUIDED_RR_MIN_DEPTH: Param = Param {
     help: "the first N bounces of a path never end by roulette (8 in path guiding: roulette on the throughput just after a guided bounce undoes the guide; see lecture 6)",
     ..RR_MIN_DEPTH
 };
+
+/// `--rr` of stage 6: stage 5's rules, and `learned`.
+pub const GUIDED_RR: Param = Param {
+    kind: Kind::Text {
+        syntax: "learned|none|fixed:Q|throughput|lecture|mitsuba",
+        check: |text| parse_guided_rr(text).map(|_| ()),
+    },
+    help: "Russian roulette, q the probability of termination: stage 5's rules (none, fixed:Q, throughput, lecture, mitsuba), or learned: q from the path's expected contribution beta Li / I, with Li the guide's learned radiance along the direction taken and I its pixel's estimate so far (the throughput rule where there is no estimate; see lecture 6)",
+    ..RR
+};
+
+/// The roulette `--rr` names for stage 6 (`learned`: `None`, the rule's parameters follow),
+/// or what is wrong with the text.
+fn parse_guided_rr(text: &str) -> Result<Option<Rule>, String> {
+    match text {
+        "learned" => Ok(None),
+        _ => Rule::parse(text).map(Some).map_err(|e| {
+            if text.starts_with("fixed:") {
+                e
+            } else {
+                format!("expected learned|{}", Rule::SYNTAX)
+            }
+        }),
+    }
+}
 
 /// The D-trees' flux threshold `rho` of the paper.
 pub const RHO: f32 = 0.01;
@@ -119,7 +145,7 @@ pub const STAGE: Stage = Stage {
     params: &[
         MAX_DEPTH,
         SAMPLING,
-        RR,
+        GUIDED_RR,
         GUIDED_RR_MIN_DEPTH,
         BSDF_FRACTION,
         SPATIAL_FILTER,
@@ -132,7 +158,7 @@ pub const STAGE: Stage = Stage {
     variants: &[
         "",
         "--sampling bsdf",
-        "--bsdf-fraction learn --spatial-filter stochastic --pass-spp 1",
+        "--bsdf-fraction learn --spatial-filter stochastic --pass-spp 1 --rr learned",
         "--iterations last --orientations keyed",
     ],
     build,
@@ -141,8 +167,14 @@ pub const STAGE: Stage = Stage {
 /// The technique the parameters describe.
 pub fn path_guiding(params: &Params, scene: &Scene) -> Result<PathGuiding, StageError> {
     let max_depth = params.depth(MAX_DEPTH.name);
-    let termination = roulette(params);
-    if termination.rule == Rule::None && max_depth == UNLIMITED {
+    let termination = match parse_guided_rr(params.text(GUIDED_RR.name)) {
+        Ok(None) => GuidedRoulette::learned(params.count(GUIDED_RR_MIN_DEPTH.name)),
+        _ => GuidedRoulette {
+            roulette: roulette(params),
+            learned: false,
+        },
+    };
+    if termination.roulette.rule == Rule::None && max_depth == UNLIMITED {
         return Err(StageError::Unsuitable(
             "--rr none with --max-depth unlimited never ends a path that stays in a closed scene; give a number of bounces or a roulette rule".into(),
         ));

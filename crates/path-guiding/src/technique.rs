@@ -2,8 +2,8 @@
 //! doubling length, each sampling from the SD-tree the previous one built.
 
 use crate::guide::{Fraction, Guide, GuideRecorder, SpatialFilter, TileRecords};
+use crate::roulette::GuidedRoulette;
 use crate::sdtree::{Growth, Orientation, SdTree};
-use russian_roulette::Roulette;
 use russian_roulette::iterative_pt::PathTracer;
 use russian_roulette::iterative_pt::Sampling;
 use russian_roulette::iterative_pt::policy::Termination;
@@ -15,7 +15,7 @@ use russian_roulette::iterative_pt::pt_core::params::depth_name;
 use russian_roulette::iterative_pt::pt_core::render::{
     PassStats, Progress, Render, RenderSettings, RenderStats, Renderer, Stopwatch,
 };
-use russian_roulette::iterative_pt::pt_core::{Integrator, Scene, Technique};
+use russian_roulette::iterative_pt::pt_core::{Scene, Technique};
 use std::collections::VecDeque;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -163,8 +163,8 @@ pub struct PathGuiding {
     pub max_depth: u32,
     /// Estimators combined at each vertex (light sampling, direction sampling, both).
     pub sampling: Sampling,
-    /// Stage 5's roulette.
-    pub roulette: Roulette,
+    /// Stage 5's roulette, or the learned rule.
+    pub roulette: GuidedRoulette,
     /// How light samples choose a light.
     pub lights: LightSampler,
     /// How the guide learns.
@@ -194,7 +194,7 @@ impl PathGuiding {
         &self,
         tree: &'a SdTree,
         recorder: R,
-    ) -> PathTracer<Roulette, Guide<'a>, R> {
+    ) -> PathTracer<GuidedRoulette, Guide<'a>, R> {
         PathTracer {
             max_depth: self.max_depth,
             sampling: self.sampling,
@@ -230,6 +230,8 @@ impl PathGuiding {
         let (mut peak_memory, mut peak_nodes, mut records) = (0usize, 0usize, 0u64);
         // Room for the next pass's records in each tile: the previous pass's largest.
         let mut room = (0usize, 0usize);
+        // The learned roulette's estimate of each pixel: the image of the iterations so far.
+        let mut pixels: Vec<f32> = Vec::new();
         let tiles_done = AtomicUsize::new(0);
         let tile_count = renderer.tile_count();
         loop {
@@ -283,6 +285,7 @@ impl PathGuiding {
                     }
                 }
                 let range = done + rendered..done + rendered + n;
+                let estimate = |pixel: usize| pixels.get(pixel).copied().filter(|&i| i > 0.0);
                 let tile_done = || {
                     let d = tiles_done.fetch_add(1, Ordering::Relaxed) + 1;
                     progress(match settings.time_limit {
@@ -302,7 +305,9 @@ impl PathGuiding {
                             &mut film,
                             range,
                             || (),
-                            |_, ray, sampler| tracer.li(ray, scene, sampler),
+                            |_, pixel, ray, sampler| {
+                                tracer.trace(ray, estimate(pixel), scene, sampler).0
+                            },
                             &tile_done,
                         )
                         .1
@@ -317,8 +322,8 @@ impl PathGuiding {
                         &mut film,
                         range,
                         || TileRecords::with_capacity(room.0, room.1),
-                        |state, ray, sampler| {
-                            let (l, path) = tracer.trace(ray, scene, sampler);
+                        |state, pixel, ray, sampler| {
+                            let (l, path) = tracer.trace(ray, estimate(pixel), scene, sampler);
                             tracer.recorder.commit(&path, sampler, state);
                             l
                         },
@@ -344,6 +349,9 @@ impl PathGuiding {
                     Film::new(settings.width, settings.height),
                 ));
                 film = inverse_variance(kept.make_contiguous());
+            }
+            if self.roulette.learned && !last {
+                pixels = pixel_estimates(&film, PIXEL_ESTIMATE_RADIUS);
             }
             on_iteration(&Iteration {
                 index: k,
@@ -383,6 +391,37 @@ impl PathGuiding {
         ];
         Render { film, stats }
     }
+}
+
+/// The radius of the box around a pixel over which [`pixel_estimates`] averages: 5 x 5
+/// pixels.
+pub const PIXEL_ESTIMATE_RADIUS: usize = 2;
+
+/// The learned roulette's estimate `I` of every pixel (row-major): the channel average of
+/// `film`'s means, averaged over the box of `radius` pixels around it (clipped at the
+/// image's edges). An estimate from a few samples per pixel is noisy: a pixel whose samples
+/// missed the light would spare every path, one whose samples found it by luck would end
+/// the paths that could find it again.
+pub fn pixel_estimates(film: &Film, radius: usize) -> Vec<f32> {
+    let (w, h) = (film.width as usize, film.height as usize);
+    let mean: Vec<f64> = film
+        .pixels
+        .iter()
+        .map(|p| p.mean().iter().sum::<f64>() / 3.0)
+        .collect();
+    let mut out = Vec::with_capacity(mean.len());
+    for y in 0..h {
+        for x in 0..w {
+            let rows = y.saturating_sub(radius)..(y + radius + 1).min(h);
+            let columns = x.saturating_sub(radius)..(x + radius + 1).min(w);
+            let n = rows.len() * columns.len();
+            let sum: f64 = rows
+                .flat_map(|yy| mean[yy * w + columns.start..yy * w + columns.end].iter())
+                .sum();
+            out.push((sum / n as f64) as f32);
+        }
+    }
+    out
 }
 
 /// Merges the tiles' records into the tree in tile order, and returns the most records and
@@ -451,6 +490,18 @@ mod tests {
             }
         }
         f
+    }
+
+    /// The pixel estimates average the channel means over the box around each pixel,
+    /// clipped at the edges: a 2 x 1 image of 0 and 6 (one sample each) is 3 in both pixels
+    /// with radius 1, itself with radius 0.
+    #[test]
+    fn pixel_estimates_average_the_box_around_a_pixel() {
+        let mut f = Film::new(2, 1);
+        f.pixels[1].add(Rgb::new(3.0, 6.0, 9.0));
+        f.pixels[0].add(Rgb::BLACK);
+        assert_eq!(pixel_estimates(&f, 1), vec![3.0, 3.0]);
+        assert_eq!(pixel_estimates(&f, 0), vec![0.0, 6.0]);
     }
 
     /// Two images of one value, one six times noisier per sample (variance 8 against 4 / 3)
