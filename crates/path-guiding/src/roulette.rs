@@ -1,5 +1,6 @@
 //! Roulette driven by the learned radiance (after Vorba and Křivánek 2016, "Adjoint-driven
-//! Russian roulette and splitting"; the roulette half, no splitting).
+//! Russian roulette and splitting"; the roulette half: their splitting was measured and
+//! did not win, lecture 6).
 //!
 //! Throughput roulette guesses what a path can still bring from `beta` alone, so it ends
 //! the paths the guide just sent towards the light as readily as those it sent into the
