@@ -115,7 +115,7 @@ fn roulette_rules_on_cornell_spheres() {
 }
 
 /// Stage 6 on `cornell-ceiling` (64x64, 60 spp: iterations of 4, 8 and 16 spp train the
-/// guide, the last 32 make the image alone, roulette from the second bounce), with the
+/// guide, the last 32 make the image alone, throughput roulette from the second bounce), with the
 /// paper's guide and with the learned fraction and the stochastic filter: the learned tree decides every guided direction, so any change
 /// to learning or sampling shows.
 #[test]
@@ -125,10 +125,13 @@ fn path_guiding_on_cornell_ceiling() {
     }
     let scene = builtin::cornell_ceiling();
     for (name, options) in [
-        ("paper", "--iterations last --rr-min-depth 1"),
+        (
+            "paper",
+            "--iterations last --rr throughput --rr-min-depth 1",
+        ),
         (
             "learned",
-            "--bsdf-fraction learn --spatial-filter stochastic --iterations last --rr-min-depth 1",
+            "--bsdf-fraction learn --spatial-filter stochastic --iterations last --rr throughput --rr-min-depth 1",
         ),
     ] {
         let r = render_stage(

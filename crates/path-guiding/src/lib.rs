@@ -14,9 +14,10 @@
 //! This is practical path guiding (Müller, Gross and Novák 2017): the learned distribution is
 //! an SD-tree ([`sdtree`]), a binary tree over space whose leaves hold quadtrees over
 //! directions ([`quadtree`]); it is a [`DirectionSampler`](iterative_pt::policy::DirectionSampler)
-//! and a [`Recorder`](iterative_pt::policy::Recorder) of stage 4's loop ([`guide`]), with stage
-//! 5's roulette, rendered in iterations of doubling length that each learn from the one
-//! before ([`technique`]). The learned BSDF fraction of Müller 2019 is in [`learn`].
+//! and a [`Recorder`](iterative_pt::policy::Recorder) of stage 4's loop ([`guide`]), with
+//! roulette driven by the learned radiance ([`roulette`]; stage 5's rules as options),
+//! rendered in iterations of doubling length that each learn from the one before
+//! ([`technique`]). The learned BSDF fraction of Müller 2019 is in [`learn`].
 
 pub mod guide;
 pub mod learn;

@@ -26,13 +26,16 @@ pub const GUIDED_RR_MIN_DEPTH: Param = Param {
     ..RR_MIN_DEPTH
 };
 
-/// `--rr` of stage 6: stage 5's rules, and `learned`.
+/// `--rr` of stage 6: stage 5's rules, and `learned`, the default (measured in lecture 6: at
+/// 60 s 0.63 times the relMSE of throughput roulette on `two-rooms`, 0.93 on
+/// `cornell-ceiling`, 1.12 on `cornell`).
 pub const GUIDED_RR: Param = Param {
+    default: "learned",
     kind: Kind::Text {
         syntax: "learned|none|fixed:Q|throughput|lecture|mitsuba",
         check: |text| parse_guided_rr(text).map(|_| ()),
     },
-    help: "Russian roulette, q the probability of termination: stage 5's rules (none, fixed:Q, throughput, lecture, mitsuba), or learned: q from the path's expected contribution beta Li / I, with Li the guide's learned radiance along the direction taken and I its pixel's estimate so far (the throughput rule where there is no estimate; see lecture 6)",
+    help: "Russian roulette, q the probability of termination: stage 5's rules (none, fixed:Q, throughput, lecture, mitsuba), or learned (the default): q from the path's expected contribution beta Li / I, with Li the guide's learned radiance along the direction taken and I its pixel's estimate so far (the throughput rule where there is no estimate; see lecture 6)",
     ..RR
 };
 
@@ -158,7 +161,7 @@ pub const STAGE: Stage = Stage {
     variants: &[
         "",
         "--sampling bsdf",
-        "--bsdf-fraction learn --spatial-filter stochastic --pass-spp 1 --rr learned",
+        "--bsdf-fraction learn --spatial-filter stochastic --pass-spp 1 --rr throughput",
         "--iterations last --orientations keyed",
     ],
     build,

@@ -133,7 +133,8 @@ pub fn inverse_variance(films: &[Film]) -> Film {
     out
 }
 
-/// Path guiding (Müller, Gross and Novák 2017) on stage 5's path loop with roulette.
+/// Path guiding (Müller, Gross and Novák 2017) on stage 4's path loop with roulette
+/// ([`GuidedRoulette`]: the learned rule, or stage 5's).
 ///
 /// The estimator of every pixel is the path loop's,
 ///

@@ -45,7 +45,7 @@ fn detail(r: &Render, name: &str) -> f64 {
 /// iteration, in spatial trees keyed by orientation.
 const VARIANTS: [&str; 2] = [
     "--spatial-threshold 500",
-    "--spatial-threshold 500 --bsdf-fraction learn --spatial-filter stochastic --pass-spp 1 --iterations all --orientations keyed --rr learned",
+    "--spatial-threshold 500 --bsdf-fraction learn --spatial-filter stochastic --pass-spp 1 --iterations all --orientations keyed --rr throughput",
 ];
 
 /// Closed forms after training: `furnace` (a diffuse sphere of albedo 0.8 under a constant
