@@ -228,6 +228,20 @@ exercise-alpha:
     done
     cargo run --release -q -- bench $size --time 6 --clock cpu --reference out/exercises/cornell-ceiling-guided-reference.exr "${args[@]}" --json out/exercises/alpha.json
 
+# Lecture 6, tune: roulette by the learned radiance against the throughput rule, and from the first bounce, on two-rooms and cornell at equal time (8 s each).  (pt bench --variant "path-guiding --rr R" ...)
+exercise-learned-roulette:
+    #!/usr/bin/env bash
+    set -euo pipefail
+    mkdir -p out/exercises
+    for scene in two-rooms:96 cornell:128; do
+        height=${scene#*:}
+        scene=${scene%:*}
+        size="--scene $scene --width 128 --height $height"
+        cargo run --release -q -- reference --stage path-guiding $size --spp 8192 --out out/exercises/$scene-guided-reference.exr
+        echo "$scene:"
+        cargo run --release -q -- bench $size --time 8 --clock cpu --reference out/exercises/$scene-guided-reference.exr --variant "path-guiding --rr throughput" --variant "path-guiding --rr learned" --variant "path-guiding --rr learned --rr-min-depth 1" --json out/exercises/learned-roulette-$scene.json
+    done
+
 # The hand-written BVH against the obvhs crate's wide BVH on cornell and a 1M-triangle mesh: rays/s and build time (bench/obvhs, outside the workspace).  (cargo run --release in bench/obvhs)
 bvh-compare:
     cargo run --release -q --manifest-path bench/obvhs/Cargo.toml --target-dir target/bvh-compare
