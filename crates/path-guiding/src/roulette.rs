@@ -7,9 +7,9 @@
 //! dark: their `beta` is small because the mixture density was large. The guide knows
 //! better: after a bounce in direction `wi`, the path can expect to bring `beta Li(wi)`,
 //! with `Li(wi)` the learned estimate ([`Guide::incident`]), and the pixel it is for is
-//! worth about `I` (the image of the iterations so far, averaged over the 5 x 5 pixels
-//! around it: a few samples per pixel are too noisy to judge by). Their ratio is the path's expected
-//! contribution relative to its pixel,
+//! worth about `I` (the image after the last finished iteration, averaged over the 5 x 5
+//! pixels around it: a few samples per pixel are too noisy to judge by). Their ratio is the
+//! path's expected contribution relative to its pixel,
 //!
 //! ```text
 //! r = beta Li(wi) / I,        q = max(0, 1 - max(r / r_low, s_min)),
@@ -23,9 +23,8 @@
 //! The survival floor `s_min = 0.2` bounds what a path the estimates misjudge can gain by
 //! surviving (at most `1 / s_min` times its weight), so a learned estimate that is far too
 //! low brings noise, not fireflies (measured in lecture 6: 0.2 did as well as 0.05 or
-//! better). Where there is no estimate (the first iteration, delta
-//! vertices, directions the guide has learned nothing about, a black pixel) the throughput
-//! rule decides.
+//! better). Where there is no estimate (the first iteration, delta vertices, directions the
+//! guide has learned nothing about, a black pixel) the throughput rule decides.
 //!
 //! [`Guide::incident`]: crate::guide::Guide
 

@@ -231,7 +231,8 @@ impl PathGuiding {
         let (mut peak_memory, mut peak_nodes, mut records) = (0usize, 0usize, 0u64);
         // Room for the next pass's records in each tile: the previous pass's largest.
         let mut room = (0usize, 0usize);
-        // The learned roulette's estimate of each pixel: the image of the iterations so far.
+        // The learned roulette's estimate of each pixel: the image after the last finished
+        // iteration (with `Combine::All`, of every iteration so far).
         let mut pixels: Vec<f32> = Vec::new();
         let tiles_done = AtomicUsize::new(0);
         let tile_count = renderer.tile_count();
