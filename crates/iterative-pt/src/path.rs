@@ -227,10 +227,10 @@ impl<T: Termination, D: DirectionSampler, R: Recorder> PathTracer<T, D, R> {
             if beta.is_black() {
                 break;
             }
-            let expected = pixel.and_then(|i| {
+            let expected = || {
                 let li = self.directions.incident(&sp, local, s.wi)?;
-                Some(beta.average() * li / i)
-            });
+                Some(beta.average() * li / pixel?)
+            };
             if let Some(q) = self.termination.q(depth, beta, eta_scale, expected) {
                 if sampler.next_1d() < q {
                     break;

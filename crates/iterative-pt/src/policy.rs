@@ -13,11 +13,18 @@ pub trait Termination: Sync {
     /// (bounces so far) with throughput `beta`, or `None` to play no roulette there (then no
     /// random number is drawn). The loop ends the path with probability `q` and divides the
     /// survivors' `beta` by `1 - q`. `eta_scale` is the product of the squared relative
-    /// indices crossed, which `beta` contains as `1 / eta^2` factors. `expected`, where the
+    /// indices crossed, which `beta` contains as `1 / eta^2` factors. `expected()`, where the
     /// direction sampler has learned the radiance `Li` arriving along the direction just
     /// taken and the path an estimate `I` of its pixel, is the path's expected contribution
-    /// relative to its pixel, `r = beta Li / I` (channel averages); `None` elsewhere.
-    fn q(&self, depth: u32, beta: Rgb, eta_scale: f32, expected: Option<f32>) -> Option<f32>;
+    /// relative to its pixel, `r = beta Li / I` (channel averages); `None` elsewhere. It is a
+    /// function because it costs a look-up: a rule calls it only where it decides by it.
+    fn q(
+        &self,
+        depth: u32,
+        beta: Rgb,
+        eta_scale: f32,
+        expected: impl FnOnce() -> Option<f32>,
+    ) -> Option<f32>;
 
     /// A short name for the integrator's name.
     fn name(&self) -> String;
@@ -30,7 +37,7 @@ pub struct NoTermination;
 
 impl Termination for NoTermination {
     #[inline]
-    fn q(&self, _: u32, _: Rgb, _: f32, _: Option<f32>) -> Option<f32> {
+    fn q(&self, _: u32, _: Rgb, _: f32, _: impl FnOnce() -> Option<f32>) -> Option<f32> {
         None
     }
 

@@ -62,10 +62,19 @@ pub struct GuidedRoulette {
 
 impl Termination for GuidedRoulette {
     #[inline]
-    fn q(&self, depth: u32, beta: Rgb, eta_scale: f32, expected: Option<f32>) -> Option<f32> {
-        match expected {
-            Some(r) if self.learned && depth > self.roulette.min_depth => learned_q(r),
-            _ => self.roulette.q(depth, beta, eta_scale, None),
+    fn q(
+        &self,
+        depth: u32,
+        beta: Rgb,
+        eta_scale: f32,
+        expected: impl FnOnce() -> Option<f32>,
+    ) -> Option<f32> {
+        if depth <= self.roulette.min_depth {
+            return None;
+        }
+        match self.learned.then(expected).flatten() {
+            Some(r) => learned_q(r),
+            None => self.roulette.q(depth, beta, eta_scale, || None),
         }
     }
 
@@ -113,13 +122,13 @@ mod tests {
 
         let rule = GuidedRoulette::learned(2);
         let beta = Rgb::splat(0.5);
-        assert_eq!(rule.q(3, beta, 1.0, Some(10.0)), None);
-        assert_eq!(rule.q(3, beta, 1.0, None), Some(0.5), "throughput");
-        assert_eq!(rule.q(2, beta, 1.0, Some(0.01)), None, "exempt");
+        assert_eq!(rule.q(3, beta, 1.0, || Some(10.0)), None);
+        assert_eq!(rule.q(3, beta, 1.0, || None), Some(0.5), "throughput");
+        assert_eq!(rule.q(2, beta, 1.0, || Some(0.01)), None, "exempt");
         let off = GuidedRoulette {
             learned: false,
             ..rule
         };
-        assert_eq!(off.q(3, beta, 1.0, Some(10.0)), Some(0.5));
+        assert_eq!(off.q(3, beta, 1.0, || Some(10.0)), Some(0.5));
     }
 }

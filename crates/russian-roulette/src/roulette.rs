@@ -93,7 +93,13 @@ pub struct Roulette {
 impl Termination for Roulette {
     // ANCHOR: roulette_q
     #[inline]
-    fn q(&self, depth: u32, beta: Rgb, eta_scale: f32, _: Option<f32>) -> Option<f32> {
+    fn q(
+        &self,
+        depth: u32,
+        beta: Rgb,
+        eta_scale: f32,
+        _: impl FnOnce() -> Option<f32>,
+    ) -> Option<f32> {
         if depth <= self.min_depth {
             return None;
         }
@@ -149,7 +155,7 @@ mod tests {
         ) {
             for rule in [Rule::Fixed(fixed), Rule::Throughput, Rule::Mitsuba] {
                 let r = Roulette { rule, min_depth: 1 };
-                if let Some(q) = r.q(depth, beta, eta_scale, None) {
+                if let Some(q) = r.q(depth, beta, eta_scale, || None) {
                     prop_assert!((0.0..=1.0).contains(&q), "{rule:?}: q = {q}");
                     if q < 1.0 {
                         let survivor = beta / (1.0 - q);
@@ -169,14 +175,14 @@ mod tests {
             rule: Rule::Lecture,
             min_depth: 0,
         };
-        assert_eq!(lecture.q(1, beta, 1.0, None), Some(-1.25));
+        assert_eq!(lecture.q(1, beta, 1.0, || None), Some(-1.25));
         let throughput = Roulette {
             rule: Rule::Throughput,
             min_depth: 0,
         };
-        assert_eq!(throughput.q(1, beta, 1.0, None), None);
+        assert_eq!(throughput.q(1, beta, 1.0, || None), None);
         // Inside glass (beta carries 1 / 2.25, eta_scale 2.25) the throughput rule sees 1.
-        assert_eq!(throughput.q(1, Rgb::splat(1.0 / 2.25), 2.25, None), None);
+        assert_eq!(throughput.q(1, Rgb::splat(1.0 / 2.25), 2.25, || None), None);
     }
 
     /// No roulette in the first `min_depth` bounces; Mitsuba's rule never lets a path
@@ -187,14 +193,14 @@ mod tests {
             rule: Rule::Fixed(0.5),
             min_depth: 2,
         };
-        assert_eq!(r.q(1, Rgb::WHITE, 1.0, None), None);
-        assert_eq!(r.q(2, Rgb::WHITE, 1.0, None), None);
-        assert_eq!(r.q(3, Rgb::WHITE, 1.0, None), Some(0.5));
+        assert_eq!(r.q(1, Rgb::WHITE, 1.0, || None), None);
+        assert_eq!(r.q(2, Rgb::WHITE, 1.0, || None), None);
+        assert_eq!(r.q(3, Rgb::WHITE, 1.0, || None), Some(0.5));
         let m = Roulette {
             rule: Rule::Mitsuba,
             min_depth: 0,
         };
-        let q = m.q(1, Rgb::splat(10.0), 1.0, None).expect("played");
+        let q = m.q(1, Rgb::splat(10.0), 1.0, || None).expect("played");
         assert!((q - 0.05).abs() < 1e-6, "{q}");
     }
 
