@@ -7,6 +7,7 @@
 
 use crate::distribution::Distribution1D;
 use crate::light::LightSelect;
+use crate::sampler::Sampler;
 use crate::scene::Scene;
 use glam::Vec3;
 
@@ -56,6 +57,24 @@ impl LightSampler {
             LightSampler::Uniform { count: 0 }
         } else {
             LightSampler::Power(Distribution1D::new(&relative(&power)))
+        }
+    }
+
+    /// The uniform number [`LightSampler::sample`] chooses with, from the next dimension of
+    /// `sampler`. Where there is at most one light to choose from, every number makes the
+    /// same choice: the dimension is opened without computing its number, so that every
+    /// later number is the one it would have been.
+    #[inline]
+    pub fn next_choice(&self, sampler: &mut Sampler) -> f32 {
+        let choices = match self {
+            LightSampler::Uniform { count } => *count,
+            LightSampler::Power(d) => d.len(),
+        };
+        if choices > 1 {
+            sampler.next_1d()
+        } else {
+            sampler.skip_1d();
+            0.0
         }
     }
 

@@ -8,6 +8,7 @@ use crate::color::Rgb;
 use crate::frame::Frame;
 use crate::microfacet::{Ggx, half_vector};
 use crate::optics::{fresnel_conductor, fresnel_dielectric};
+use crate::sampler::Sampler;
 use crate::sampling;
 use glam::{Vec2, Vec3};
 use std::f32::consts::FRAC_1_PI;
@@ -281,6 +282,20 @@ impl Bsdf {
                 // quotient it was 0 / 0 = NaN where `wo.wm` underflowed.
                 ggx.d(wm) * (ggx.g1(wo) / (4.0 * wo.z))
             }
+        }
+    }
+
+    /// The number `u_lobe` that [`Bsdf::sample`] chooses a lobe with, from the next dimension
+    /// of `sampler`. Only glass chooses (reflection or transmission); elsewhere the dimension
+    /// is opened without computing its number, which `sample` ignores there, so that every
+    /// later number is the one it would have been.
+    #[inline]
+    pub fn next_lobe_choice(&self, sampler: &mut Sampler) -> f32 {
+        if matches!(self.lobe, Lobe::Dielectric { .. }) {
+            sampler.next_1d()
+        } else {
+            sampler.skip_1d();
+            0.0
         }
     }
 

@@ -465,6 +465,22 @@ impl Sampler {
         }
     }
 
+    /// Opens the next dimension as [`Sampler::next_1d`] does, without computing its number,
+    /// for a caller that would ignore it (a choice with one option): the dimensions after it
+    /// get the same numbers as if it had been drawn.
+    #[inline]
+    pub fn skip_1d(&mut self) {
+        match self.generator {
+            // One number from the PCG stream, as `next_1d` draws it.
+            Generator::Independent => self.rng.advance(1),
+            Generator::Stratified { .. } => {
+                self.dimension += 1;
+                self.rng.advance(1);
+            }
+            Generator::Sobol => self.dimension += 1,
+        }
+    }
+
     /// Opens the next dimension as [`Sampler::next_2d`] does, without computing its point,
     /// for a caller that would ignore it (a pinhole camera's lens sample): the dimensions
     /// after it get the same numbers as if it had been drawn.
@@ -613,6 +629,8 @@ mod tests {
             skipped.next_1d();
             drawn.next_2d();
             skipped.skip_2d();
+            drawn.next_1d();
+            skipped.skip_1d();
             for _ in 0..6 {
                 assert_eq!(drawn.next_1d(), skipped.next_1d(), "{kind}");
                 assert_eq!(drawn.next_2d(), skipped.next_2d(), "{kind}");

@@ -94,7 +94,7 @@ impl DirectionSampler for BsdfDirections {
 
     #[inline]
     fn sample(&self, sp: &ShadingPoint, _: (), sampler: &mut Sampler) -> Option<BsdfSample> {
-        let u_lobe = sampler.next_1d();
+        let u_lobe = sp.bsdf.next_lobe_choice(sampler);
         sp.bsdf.sample(sp.wo, u_lobe, sampler.next_2d())
     }
 

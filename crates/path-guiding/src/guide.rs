@@ -95,12 +95,12 @@ impl DirectionSampler for Guide<'_> {
         sampler: &mut Sampler,
     ) -> Option<BsdfSample> {
         let Some((leaf, alpha)) = local else {
-            let u_lobe = sampler.next_1d();
+            let u_lobe = sp.bsdf.next_lobe_choice(sampler);
             return sp.bsdf.sample(sp.wo, u_lobe, sampler.next_2d());
         };
         if sampler.next_1d() < alpha {
             // BSDF sampling: reweight its sample by the mixture density.
-            let u_lobe = sampler.next_1d();
+            let u_lobe = sp.bsdf.next_lobe_choice(sampler);
             let s = sp.bsdf.sample(sp.wo, u_lobe, sampler.next_2d())?;
             let pdf = alpha * s.pdf + (1.0 - alpha) * self.guide_pdf(leaf, s.wi);
             return Some(BsdfSample {

@@ -12,7 +12,7 @@ use pt_core::{Rgb, Sampler, Scene};
 ///
 /// The BSDF returns the weight `fr |cos| / p` directly, which stays finite for delta lobes.
 pub fn bsdf_sampling(scene: &Scene, sp: &ShadingPoint, sampler: &mut Sampler) -> Rgb {
-    let u_lobe = sampler.next_1d();
+    let u_lobe = sp.bsdf.next_lobe_choice(sampler);
     let Some(s) = sp.bsdf.sample(sp.wo, u_lobe, sampler.next_2d()) else {
         return Rgb::BLACK;
     };

@@ -41,7 +41,7 @@ pub fn light_sampling(
     how: LightSampling,
     sampler: &mut Sampler,
 ) -> Rgb {
-    let Some(light) = lights.sample(sp.hit.p, sampler.next_1d()) else {
+    let Some(light) = lights.sample(sp.hit.p, lights.next_choice(sampler)) else {
         return Rgb::BLACK;
     };
     let Some(ls) = scene.sample_light(light.light, sp.hit.p, sampler.next_2d(), how) else {

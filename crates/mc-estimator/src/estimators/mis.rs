@@ -33,7 +33,7 @@ pub fn mis(
 ) -> Rgb {
     let bsdf_pdf = |wi: Vec3| sp.bsdf.pdf(sp.wo, wi);
     let lr = light_sample_mis(scene, lights, sp, heuristic, bsdf_pdf, sampler);
-    let u_lobe = sampler.next_1d();
+    let u_lobe = sp.bsdf.next_lobe_choice(sampler);
     let Some(s) = sp.bsdf.sample(sp.wo, u_lobe, sampler.next_2d()) else {
         return lr;
     };
@@ -65,7 +65,7 @@ pub fn light_sample_mis(
     other_pdf: impl Fn(Vec3) -> f32,
     sampler: &mut Sampler,
 ) -> Rgb {
-    let u_select = sampler.next_1d();
+    let u_select = lights.next_choice(sampler);
     let u_light = sampler.next_2d();
     if sp.bsdf.is_delta() {
         return Rgb::BLACK;
