@@ -9,12 +9,15 @@
 //! turns into SIMD instructions (SSE on any x86-64, no `unsafe`). Each lane computes exactly
 //! what [`Shape::intersect`] computes for its shape, operation for operation (no fused
 //! multiply-adds), so the `t`, `u` and `v` it finds are bit-identical to the scalar test's.
-//! Spheres are tested one at a time. Where the CPU has AVX (detected at run time) the same
-//! code is compiled a second time for it, eight lanes per instruction instead of four.
+//! Spheres are tested one at a time. Where the CPU has AVX (detected at run time) the scan
+//! written for it in [`avx`] runs instead, eight lanes per instruction.
 
 use crate::ray::Ray;
 use crate::shape::{Shape, ShapeHit, T_NUM_MIN, is_degenerate};
 use glam::{Vec2, Vec3};
+
+#[cfg(target_arch = "x86_64")]
+mod avx;
 
 /// Primitives per chunk: eight lanes are two SSE or one AVX register.
 pub const LANES: usize = 8;
@@ -119,7 +122,7 @@ impl FlatList {
         #[cfg(target_arch = "x86_64")]
         if self.avx {
             // SAFETY: `avx` is set only where the CPU reports AVX (`FlatList::new`).
-            return unsafe { self.intersect_avx(ray) };
+            return unsafe { avx::intersect(self, ray) };
         }
         self.intersect_lanes(ray)
     }
@@ -130,29 +133,8 @@ impl FlatList {
         #[cfg(target_arch = "x86_64")]
         if self.avx {
             // SAFETY: `avx` is set only where the CPU reports AVX (`FlatList::new`).
-            return unsafe { self.occluded_avx(ray) };
+            return unsafe { avx::occluded(self, ray) };
         }
-        self.occluded_lanes(ray)
-    }
-
-    /// [`FlatList::intersect`] compiled for AVX: eight lanes per instruction instead of four.
-    /// (No FMA: the products and sums round as in the scalar test.)
-    ///
-    /// # Safety
-    /// The CPU must support AVX.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx")]
-    unsafe fn intersect_avx(&self, ray: &Ray) -> Option<(usize, ShapeHit)> {
-        self.intersect_lanes(ray)
-    }
-
-    /// [`FlatList::occluded`] compiled for AVX.
-    ///
-    /// # Safety
-    /// The CPU must support AVX.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx")]
-    unsafe fn occluded_avx(&self, ray: &Ray) -> bool {
         self.occluded_lanes(ray)
     }
 
