@@ -263,7 +263,7 @@ mod tests {
 
     /// Both compiled versions of the scan (the portable one and, where the CPU has it, the
     /// AVX one) find bit for bit the hits and occlusions of `Shape::intersect` on 20 000 rays
-    /// through a random mix of 21 triangles, parallelograms and spheres (3 chunks, one
+    /// through a random mix of 21 triangles, parallelograms and spheres (2 chunks, one
     /// partly padded) plus a degenerate parallelogram.
     #[test]
     fn the_scan_is_the_scalar_test_lane_by_lane() {

@@ -413,6 +413,11 @@ fn solve_sphere(f: Vec3, d: Vec3, radius: f32, t_max: f32, back: i32) -> Option<
     let a = d.length_squared();
     let half_b = f.dot(d);
     let c = f.length_squared() - radius * radius;
+    if c > 0.0 && half_b >= 0.0 {
+        // Outside and not moving towards the centre: both roots `(-half_b -+ root) / a`
+        // and `c / q` are at most 0, so what follows would find no hit either.
+        return None;
+    }
     let l = f - (half_b / a) * d;
     let disc_over_a = radius * radius - l.length_squared();
     if disc_over_a < 0.0 {
