@@ -28,7 +28,7 @@ struct Node {
 }
 
 /// Children per node of the traversed tree.
-const WIDTH: usize = 4;
+pub(crate) const WIDTH: usize = 4;
 
 /// One node of the traversed tree: up to four children, their boxes as structures of arrays.
 ///
@@ -174,7 +174,7 @@ impl Bvh {
                 }
             } else {
                 let node = &self.nodes[entry.child as usize];
-                let t = slab4(node, &rd, ray.t_max);
+                let t = slab4(&node.min, &node.max, &rd, ray.t_max);
                 // The children the ray enters, farthest first.
                 let mut hits = [(0.0f32, 0usize); WIDTH];
                 let mut n = 0;
@@ -286,7 +286,7 @@ fn collapse(binary: &[Node], root: usize, out: &mut Vec<Node4>) -> u32 {
 }
 
 /// What the slab test needs of a ray, computed once per traversal.
-struct RayData {
+pub(crate) struct RayData {
     o: Vec3,
     /// `1 / d`, with `+inf` for both `+0` and `-0` components (see [`slab`]).
     inv_d: Vec3,
@@ -294,7 +294,7 @@ struct RayData {
 
 impl RayData {
     #[inline(always)]
-    fn new(ray: &Ray) -> Self {
+    pub(crate) fn new(ray: &Ray) -> Self {
         let d = ray.d;
         let inv = |x: f32| if x == 0.0 { f32::INFINITY } else { 1.0 / x };
         RayData {
@@ -313,9 +313,9 @@ impl RayData {
 /// the entry at or below the hit there. (Found by `tests/bvh.rs`: a Cornell-box camera ray
 /// with `t_max` one ulp past its hit on the light was reported unoccluded, the hit being 2 ulps
 /// before the light box's computed entry.)
-const ENTER_SHRINK: f32 = 1.0 - 2.0 * gamma(10);
+pub(crate) const ENTER_SHRINK: f32 = 1.0 - 2.0 * gamma(10);
 /// Widens the exit distance of a box by the rounding of its computation (pbrt's bound).
-const EXIT_GROW: f32 = 1.0 + 2.0 * gamma(3);
+pub(crate) const EXIT_GROW: f32 = 1.0 + 2.0 * gamma(3);
 
 /// `a < b ? a : b`: the second operand when either is NaN (one `minss` on x86).
 #[inline(always)]
@@ -329,8 +329,8 @@ fn max_or_second(a: f32, b: f32) -> f32 {
     if a > b { a } else { b }
 }
 
-/// Entry distances of the ray into the node's four child boxes, infinity for a box it misses
-/// or enters only after `t_max`.
+/// Entry distances of the ray into four boxes (`min[axis][lane]`, `max[axis][lane]`: a
+/// node's children), infinity for a box it misses or enters only after `t_max`.
 ///
 /// A direction component of `±0` has reciprocal `+inf`; an origin exactly on that axis's
 /// `min` (`max`) plane then gives `t0 = 0 * inf = NaN` (`t1 = NaN`), and the other plane `+inf`
@@ -344,14 +344,19 @@ fn max_or_second(a: f32, b: f32) -> f32 {
 /// Each lane computes what the binary tree's single-box test computed; the loops run over
 /// lanes innermost so that the compiler turns each line into one vector instruction.
 #[inline(always)]
-fn slab4(node: &Node4, rd: &RayData, t_max: f32) -> [f32; WIDTH] {
+pub(crate) fn slab4(
+    min: &[[f32; WIDTH]; 3],
+    max: &[[f32; WIDTH]; 3],
+    rd: &RayData,
+    t_max: f32,
+) -> [f32; WIDTH] {
     let mut t_enter = [0.0f32; WIDTH];
     let mut t_exit = [f32::INFINITY; WIDTH];
     for axis in 0..3 {
         let (o, inv) = (rd.o[axis], rd.inv_d[axis]);
         for lane in 0..WIDTH {
-            let t0 = (node.min[axis][lane] - o) * inv;
-            let t1 = (node.max[axis][lane] - o) * inv;
+            let t0 = (min[axis][lane] - o) * inv;
+            let t1 = (max[axis][lane] - o) * inv;
             let near = min_or_second(t1, t0);
             let far = max_or_second(t0, t1);
             t_enter[lane] = max_or_second(near, t_enter[lane]);

@@ -1,17 +1,22 @@
-//! A flat primitive list for tiny scenes: every ray tests every primitive, the planar ones
-//! [`LANES`] at a time.
+//! A flat primitive list for tiny scenes: at most four chunks of [`LANES`] planar primitives,
+//! each tested all at once, behind one 4-wide box test.
 //!
 //! A tree pays for itself when it lets a ray skip most primitives. The Cornell box's 18
 //! parallelograms are mostly walls spanning the whole box, so a BVH over them culls little and
 //! a ray visits most of its nodes, each a box test; a scan without boxes does less. The planar
-//! primitives are stored as structures of arrays, [`LANES`] shapes per [`Chunk`], and the
+//! primitives are stored as structures of arrays, [`LANES`] shapes per `Chunk`, and the
 //! Moeller-Trumbore test runs on all lanes of a chunk without branches, which the compiler
 //! turns into SIMD instructions (SSE on any x86-64, no `unsafe`). Each lane computes exactly
 //! what [`Shape::intersect`] computes for its shape, operation for operation (no fused
 //! multiply-adds), so the `t`, `u` and `v` it finds are bit-identical to the scalar test's.
-//! Spheres are tested one at a time. Where the CPU has AVX (detected at run time) the scan
-//! written for it in [`avx`] runs instead, eight lanes per instruction.
+//! The chunks are runs of the BVH's primitive order chosen so that their boxes are small
+//! (`partition`); a ray tests only the chunks whose boxes it enters (the BVH's slab test,
+//! all four boxes at once), which on the Cornell box is 1.5 chunks a closest-hit ray instead
+//! of 3. Spheres are tested one at a time. Where the CPU has AVX (detected at run time) the
+//! scan written for it in `avx` runs instead, eight lanes per instruction.
 
+use crate::aabb::Aabb;
+use crate::bvh::{RayData, WIDTH, slab4};
 use crate::ray::Ray;
 use crate::shape::{Shape, ShapeHit, T_NUM_MIN, is_degenerate};
 use glam::{Vec2, Vec3};
@@ -24,10 +29,10 @@ pub const LANES: usize = 8;
 
 /// Scenes with at most this many primitives are scanned instead of traversing a BVH.
 ///
-/// On the Cornell box (18 primitives, 3 chunks) the AVX scan, with the shape constants the
-/// scene precomputes, took a render's instructions per ray from 1723 to 1345 (callgrind,
+/// On the Cornell box (18 primitives, then in 3 chunks) the AVX scan, with the shape constants
+/// the scene precomputes, took a render's instructions per ray from 1723 to 1345 (callgrind,
 /// `russian-roulette` at 64 x 64, 16 spp); the SSE scan alone was no faster than the BVH. The
-/// bound of 4 chunks is a judgement, not a measured crossover.
+/// bound of 4 chunks (the lanes of one box test) is a judgement, not a measured crossover.
 pub const MAX_PRIMS: usize = 32;
 
 /// `LANES` planar primitives as structures of arrays.
@@ -53,7 +58,11 @@ struct Chunk {
 /// The primitives of a tiny scene, for a linear scan.
 #[derive(Clone, Debug)]
 pub struct FlatList {
+    /// At most [`WIDTH`] chunks.
     chunks: Vec<Chunk>,
+    /// The chunks' bounding boxes, one per lane (`+inf` for a lane without a chunk): a ray
+    /// tests the chunks whose boxes it enters.
+    bounds: ChunkBounds,
     /// The spheres, with their primitive indices.
     spheres: Vec<(u32, Shape)>,
     /// Whether the CPU has AVX, so the scan can run eight lanes per instruction.
@@ -80,9 +89,26 @@ impl FlatList {
                 Shape::Sphere { .. } => spheres.push((k as u32, *s)),
             }
         }
-        let chunks = planar
-            .chunks(LANES)
-            .map(|group| {
+        let boxes: Vec<Aabb> = planar
+            .iter()
+            .map(|p| shapes[p.0 as usize].bounds())
+            .collect();
+        let runs = partition(&boxes);
+        let mut bounds = ChunkBounds {
+            min: [[f32::INFINITY; WIDTH]; 3],
+            max: [[f32::INFINITY; WIDTH]; 3],
+        };
+        for (lane, run) in runs.iter().enumerate() {
+            let b = union(&boxes[run.clone()]);
+            for axis in 0..3 {
+                bounds.min[axis][lane] = b.min[axis];
+                bounds.max[axis][lane] = b.max[axis];
+            }
+        }
+        let chunks = runs
+            .iter()
+            .map(|run| {
+                let group = &planar[run.clone()];
                 let mut c = Chunk {
                     p0: [[0.0; LANES]; 3],
                     e1: [[0.0; LANES]; 3],
@@ -110,6 +136,7 @@ impl FlatList {
             .collect();
         FlatList {
             chunks,
+            bounds,
             spheres,
             avx: has_avx(),
         }
@@ -142,7 +169,13 @@ impl FlatList {
     fn intersect_lanes(&self, ray: &Ray) -> Option<(usize, ShapeHit)> {
         let mut t_max = ray.t_max;
         let mut best: Option<(usize, ShapeHit)> = None;
-        for c in &self.chunks {
+        let enter = self.bounds.enter(ray);
+        for (c, _) in self
+            .chunks
+            .iter()
+            .zip(enter)
+            .filter(|(_, t)| *t < f32::INFINITY)
+        {
             let h = c.test(ray, t_max);
             let nearest =
                 h.t.iter()
@@ -172,14 +205,76 @@ impl FlatList {
 
     #[inline(always)]
     fn occluded_lanes(&self, ray: &Ray) -> bool {
-        self.chunks
+        let enter = self.bounds.enter(ray);
+        self.chunks.iter().zip(enter).any(|(c, t)| {
+            t < f32::INFINITY && c.test(ray, ray.t_max).t.iter().any(|&t| t < f32::INFINITY)
+        }) || self
+            .spheres
             .iter()
-            .any(|c| c.test(ray, ray.t_max).t.iter().any(|&t| t < f32::INFINITY))
-            || self
-                .spheres
-                .iter()
-                .any(|(_, sphere)| sphere.intersect(ray).is_some())
+            .any(|(_, sphere)| sphere.intersect(ray).is_some())
     }
+}
+
+/// The boxes of up to [`WIDTH`] chunks as structures of arrays, for one 4-wide slab test.
+#[derive(Clone, Debug)]
+struct ChunkBounds {
+    min: [[f32; WIDTH]; 3],
+    max: [[f32; WIDTH]; 3],
+}
+
+impl ChunkBounds {
+    /// Per chunk, the distance at which `ray` enters its box, infinity if it misses it (or
+    /// enters after `t_max`): the BVH's slab test, which never culls a hit on the box.
+    #[inline(always)]
+    fn enter(&self, ray: &Ray) -> [f32; WIDTH] {
+        slab4(&self.min, &self.max, &RayData::new(ray), ray.t_max)
+    }
+}
+
+/// The union of `boxes`.
+fn union(boxes: &[Aabb]) -> Aabb {
+    boxes.iter().fold(Aabb::EMPTY, |a, b| a.union(*b))
+}
+
+/// Splits primitives in BVH order, given by their `boxes`, into at most [`WIDTH`]
+/// consecutive runs of at most [`LANES`] (there are at most `WIDTH * LANES`), such that the
+/// runs' boxes have the least total surface area: a ray tests a chunk only if it enters its
+/// box, which a ray through the scene does with probability about proportional to the box's
+/// area. The Cornell box's 18 parallelograms come in BVH order as the left wall, the tall
+/// box, then the other walls, the light and the short box; three runs of eight put walls and
+/// boxes together, and every ray tested all three chunks; split by area, the walls, the tall
+/// box and the short box each get a chunk of their own, which most rays skip.
+fn partition(boxes: &[Aabb]) -> Vec<std::ops::Range<usize>> {
+    let n = boxes.len();
+    debug_assert!(n <= WIDTH * LANES, "{n} primitives for a flat list");
+    // cost[c][i]: the least total area covering the first `i` boxes with `c` runs, and the
+    // start of the last run.
+    let mut cost = vec![vec![(f32::INFINITY, 0); n + 1]; WIDTH + 1];
+    cost[0][0] = (0.0, 0);
+    for c in 1..=WIDTH {
+        for i in 1..=n {
+            for start in i.saturating_sub(LANES)..i {
+                let before = cost[c - 1][start].0;
+                let total = before + union(&boxes[start..i]).surface_area();
+                if total < cost[c][i].0 {
+                    cost[c][i] = (total, start);
+                }
+            }
+        }
+    }
+    let Some(mut c) = (0..=WIDTH).min_by(|&a, &b| cost[a][n].0.total_cmp(&cost[b][n].0)) else {
+        return Vec::new();
+    };
+    let mut runs = Vec::new();
+    let mut end = n;
+    while c > 0 && end > 0 {
+        let start = cost[c][end].1;
+        runs.push(start..end);
+        end = start;
+        c -= 1;
+    }
+    runs.reverse();
+    runs
 }
 
 /// Whether the CPU supports AVX (detected at run time; false off x86-64).
@@ -306,6 +401,70 @@ mod tests {
             assert_eq!(list.occluded_lanes(&ray), expected.is_some(), "{ray:?}");
             assert_eq!(bits(list.intersect(&ray)), bits(expected), "{ray:?}");
             assert_eq!(list.occluded(&ray), expected.is_some(), "{ray:?}");
+        }
+    }
+
+    /// Two clusters of unit boxes far apart, six boxes each, in order: one run per cluster
+    /// (not the 8 + 4 that fill chunks), since a box around both would be huge.
+    #[test]
+    fn partition_keeps_clusters_apart() {
+        let unit = |x: f32| Aabb {
+            min: Vec3::new(x, 0.0, 0.0),
+            max: Vec3::new(x + 1.0, 1.0, 1.0),
+        };
+        let boxes: Vec<Aabb> = (0..6)
+            .map(|i| unit(i as f32 * 0.1))
+            .chain((0..6).map(|i| unit(100.0 + i as f32 * 0.1)))
+            .collect();
+        assert_eq!(partition(&boxes), vec![0..6, 6..12]);
+        assert_eq!(partition(&[]), Vec::<std::ops::Range<usize>>::new());
+        let many: Vec<Aabb> = (0..32).map(|i| unit(i as f32)).collect();
+        let runs = partition(&many);
+        assert!(
+            runs.len() <= WIDTH && runs.iter().all(|r| r.len() <= LANES),
+            "{runs:?}"
+        );
+        assert_eq!(runs.iter().map(|r| r.len()).sum::<usize>(), 32);
+    }
+
+    /// The AVX slab test of the chunk boxes is the portable one (`bvh::slab4`), bit for bit,
+    /// on 20 000 rays, axis-parallel ones among them.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_avx_box_test_is_the_portable_one() {
+        if !has_avx() {
+            return;
+        }
+        let mut s = Sampler::new(5, 0, 0);
+        let mut v = |scale: f32| (Vec3::new(s.next_1d(), s.next_1d(), s.next_1d()) - 0.5) * scale;
+        let mut bounds = ChunkBounds {
+            min: [[f32::INFINITY; WIDTH]; 3],
+            max: [[f32::INFINITY; WIDTH]; 3],
+        };
+        for lane in 0..3 {
+            let (a, b) = (v(4.0), v(4.0));
+            let b = if lane == 2 {
+                Vec3::new(b.x, a.y, b.z)
+            } else {
+                b
+            };
+            for axis in 0..3 {
+                bounds.min[axis][lane] = a[axis].min(b[axis]);
+                bounds.max[axis][lane] = a[axis].max(b[axis]);
+            }
+        }
+        for i in 0..20_000 {
+            let o = v(8.0);
+            let mut d = v(2.0);
+            if i % 4 == 0 {
+                d[i / 4 % 3] = if i % 8 == 0 { 0.0 } else { -0.0 };
+            }
+            let t_max = if i % 3 == 0 { 2.0 } else { f32::INFINITY };
+            let ray = Ray { o, d, t_max };
+            let portable = bounds.enter(&ray);
+            let mask = (0..WIDTH).fold(0, |m, k| m | (i32::from(portable[k] < f32::INFINITY) << k));
+            // SAFETY: the CPU has AVX (checked above).
+            assert_eq!(unsafe { avx::entered(&bounds, &ray) }, mask, "{ray:?}");
         }
     }
 }

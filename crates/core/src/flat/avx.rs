@@ -6,9 +6,11 @@
 //! per chunk, and a lane-by-lane blend across chunks it did not vectorise at all. Here each
 //! operation of the lane test is the one `Shape::intersect` performs, in its order (no fused
 //! multiply-adds), so the hits stay bit-identical to the scalar test's; the closest hit is
-//! kept per lane across the chunks and reduced across the lanes once.
+//! kept per lane across the chunks and reduced across the lanes once. Chunks whose boxes the
+//! ray misses are skipped, as in the portable scan.
 
-use super::{Chunk, FlatList, LANES};
+use super::{Chunk, ChunkBounds, FlatList, LANES};
+use crate::bvh::{ENTER_SHRINK, EXIT_GROW};
 use crate::ray::Ray;
 use crate::shape::{ShapeHit, T_NUM_MIN};
 use glam::Vec2;
@@ -100,7 +102,10 @@ fn test(c: &Chunk, ray: &RayLanes, t_max: __m256) -> ChunkHits {
         _mm256_cmp_ps::<_CMP_GT_OQ>(t, load(&c.t_min)),
         _mm256_cmp_ps::<_CMP_LT_OQ>(t, t_max),
     ];
-    let hit = all.into_iter().reduce(|a, b| _mm256_and_ps(a, b)).unwrap_or(zero);
+    let hit = all
+        .into_iter()
+        .reduce(|a, b| _mm256_and_ps(a, b))
+        .unwrap_or(zero);
     ChunkHits { hit, t, u, v }
 }
 
@@ -113,6 +118,40 @@ fn min_across(x: __m256) -> __m256 {
     _mm256_min_ps(x, _mm256_permute_ps::<0b10_11_00_01>(x))
 }
 
+/// [`ChunkBounds::enter`] as a bit mask (bit `k`: the ray enters chunk `k`'s box), the four
+/// boxes in one 128-bit register per coordinate: `bvh::slab4`'s operations in its order
+/// (`_mm_min_ps(a, b)` is its `a < b ? a : b`, `_mm_max_ps` its `a > b ? a : b`).
+#[inline]
+#[target_feature(enable = "avx")]
+pub(super) fn entered(bounds: &ChunkBounds, ray: &Ray) -> i32 {
+    // SAFETY: each array holds the four floats an unaligned 128-bit load reads.
+    let load = |a: &[f32; 4]| unsafe { _mm_loadu_ps(a.as_ptr()) };
+    let zero = _mm_setzero_ps();
+    let infinity = _mm_set1_ps(f32::INFINITY);
+    let mut t_enter = zero;
+    let mut t_exit = infinity;
+    for axis in 0..3 {
+        let d = _mm_set1_ps(ray.d[axis]);
+        // `1 / d`, `+inf` for either zero.
+        let inv = _mm_blendv_ps(
+            _mm_div_ps(_mm_set1_ps(1.0), d),
+            infinity,
+            _mm_cmpeq_ps(d, zero),
+        );
+        let o = _mm_set1_ps(ray.o[axis]);
+        let t0 = _mm_mul_ps(_mm_sub_ps(load(&bounds.min[axis]), o), inv);
+        let t1 = _mm_mul_ps(_mm_sub_ps(load(&bounds.max[axis]), o), inv);
+        let near = _mm_min_ps(t1, t0);
+        let far = _mm_max_ps(t0, t1);
+        t_enter = _mm_max_ps(near, t_enter);
+        t_exit = _mm_min_ps(far, t_exit);
+    }
+    let enter = _mm_mul_ps(t_enter, _mm_set1_ps(ENTER_SHRINK));
+    let inside = _mm_cmple_ps(enter, _mm_mul_ps(t_exit, _mm_set1_ps(EXIT_GROW)));
+    let before = _mm_cmplt_ps(enter, _mm_set1_ps(ray.t_max));
+    _mm_movemask_ps(_mm_and_ps(inside, before))
+}
+
 /// [`FlatList::intersect`] on AVX.
 #[target_feature(enable = "avx")]
 pub(super) fn intersect(list: &FlatList, ray: &Ray) -> Option<(usize, ShapeHit)> {
@@ -122,8 +161,13 @@ pub(super) fn intersect(list: &FlatList, ray: &Ray) -> Option<(usize, ShapeHit)>
     // Lane by lane, the nearest hit over the chunks (the first chunk at a tie) and its slot
     // `8 chunk + lane` in the planar order, as a float (exact up to 2^24).
     let (mut t, mut u, mut v, mut slot) = (infinity, infinity, infinity, infinity);
-    let mut slots = _mm256_setr_ps(0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0);
-    for c in &list.chunks {
+    let lane_numbers = _mm256_setr_ps(0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0);
+    let entered = entered(&list.bounds, ray);
+    for (k, c) in list.chunks.iter().enumerate() {
+        if entered & (1 << k) == 0 {
+            continue;
+        }
+        let slots = _mm256_add_ps(lane_numbers, _mm256_set1_ps((k * LANES) as f32));
         let h = test(c, &lanes, t_max);
         let h_t = _mm256_blendv_ps(infinity, h.t, h.hit);
         let nearer = _mm256_cmp_ps::<_CMP_LT_OQ>(h_t, t);
@@ -131,7 +175,6 @@ pub(super) fn intersect(list: &FlatList, ray: &Ray) -> Option<(usize, ShapeHit)>
         u = _mm256_blendv_ps(u, h.u, nearer);
         v = _mm256_blendv_ps(v, h.v, nearer);
         slot = _mm256_blendv_ps(slot, slots, nearer);
-        slots = _mm256_add_ps(slots, _mm256_set1_ps(LANES as f32));
     }
     let nearest = min_across(t);
     let mut t_max = _mm256_cvtss_f32(nearest);
@@ -173,11 +216,11 @@ pub(super) fn intersect(list: &FlatList, ray: &Ray) -> Option<(usize, ShapeHit)>
 pub(super) fn occluded(list: &FlatList, ray: &Ray) -> bool {
     let lanes = RayLanes::new(ray);
     let t_max = _mm256_set1_ps(ray.t_max);
-    list.chunks
+    let entered = entered(&list.bounds, ray);
+    list.chunks.iter().enumerate().any(|(k, c)| {
+        entered & (1 << k) != 0 && _mm256_movemask_ps(test(c, &lanes, t_max).hit) != 0
+    }) || list
+        .spheres
         .iter()
-        .any(|c| _mm256_movemask_ps(test(c, &lanes, t_max).hit) != 0)
-        || list
-            .spheres
-            .iter()
-            .any(|(_, sphere)| sphere.intersect(ray).is_some())
+        .any(|(_, sphere)| sphere.intersect(ray).is_some())
 }
