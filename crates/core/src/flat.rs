@@ -193,6 +193,18 @@ impl FlatList {
                 ));
             }
         }
+        self.nearest_sphere(ray, t_max, best)
+    }
+
+    /// `best`, the nearest planar hit if any (at `t_max`, else `t_max` is the ray's), or a
+    /// nearer sphere hit.
+    #[inline(always)]
+    fn nearest_sphere(
+        &self,
+        ray: &Ray,
+        mut t_max: f32,
+        mut best: Option<(usize, ShapeHit)>,
+    ) -> Option<(usize, ShapeHit)> {
         for &(k, sphere) in &self.spheres {
             let r = Ray { t_max, ..*ray };
             if let Some(h) = sphere.intersect(&r) {

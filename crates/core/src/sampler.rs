@@ -470,15 +470,7 @@ impl Sampler {
     /// get the same numbers as if it had been drawn.
     #[inline]
     pub fn skip_1d(&mut self) {
-        match self.generator {
-            // One number from the PCG stream, as `next_1d` draws it.
-            Generator::Independent => self.rng.advance(1),
-            Generator::Stratified { .. } => {
-                self.dimension += 1;
-                self.rng.advance(1);
-            }
-            Generator::Sobol => self.dimension += 1,
-        }
+        self.skip(1);
     }
 
     /// Opens the next dimension as [`Sampler::next_2d`] does, without computing its point,
@@ -486,12 +478,19 @@ impl Sampler {
     /// after it get the same numbers as if it had been drawn.
     #[inline]
     pub fn skip_2d(&mut self) {
+        self.skip(2);
+    }
+
+    /// Opens a dimension of `numbers` coordinates without computing them: the PCG stream
+    /// moves on by the numbers it would have given (the independent and stratified kinds
+    /// draw one per coordinate).
+    #[inline]
+    fn skip(&mut self, numbers: u64) {
         match self.generator {
-            // Two numbers from the PCG stream, as `next_2d` draws them.
-            Generator::Independent => self.rng.advance(2),
+            Generator::Independent => self.rng.advance(numbers),
             Generator::Stratified { .. } => {
                 self.dimension += 1;
-                self.rng.advance(2);
+                self.rng.advance(numbers);
             }
             Generator::Sobol => self.dimension += 1,
         }

@@ -201,14 +201,7 @@ pub(super) fn intersect(list: &FlatList, ray: &Ray) -> Option<(usize, ShapeHit)>
     } else {
         t_max = ray.t_max;
     }
-    for &(k, sphere) in &list.spheres {
-        let r = Ray { t_max, ..*ray };
-        if let Some(h) = sphere.intersect(&r) {
-            t_max = h.t;
-            best = Some((k as usize, h));
-        }
-    }
-    best
+    list.nearest_sphere(ray, t_max, best)
 }
 
 /// [`FlatList::occluded`] on AVX: stops at the first chunk with a hit.
