@@ -103,9 +103,14 @@ fn every_stage_is_deterministic_across_thread_counts() {
 
 /// Every sampler, and adaptive sampling, gives bit-identical images on one and on two
 /// threads, with a sample count that is not a power of two (the path tracer on
-/// `cornell-spheres`, whose glass and mirrors draw many dimensions per sample).
+/// `cornell-spheres`, whose glass and mirrors draw many dimensions per sample). It runs stage
+/// 5, so only where that stage is checked (`just check` of an earlier stage in a student tree
+/// would reach lecture 4's exercises).
 #[test]
 fn every_sampler_is_deterministic_across_thread_counts() {
+    if !pt_tests::checks("russian-roulette") {
+        return;
+    }
     use pt_core::SamplerKind;
     use pt_core::render::Adaptive;
     let scene = builtin::cornell_spheres();
