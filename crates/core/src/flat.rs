@@ -35,6 +35,9 @@ pub const LANES: usize = 8;
 /// bound of 4 chunks (the lanes of one box test) is a judgement, not a measured crossover.
 pub const MAX_PRIMS: usize = 32;
 
+// Every primitive of a flat list fits its chunks.
+const _: () = assert!(MAX_PRIMS <= WIDTH * LANES);
+
 /// `LANES` planar primitives as structures of arrays.
 #[derive(Clone, Debug)]
 struct Chunk {
@@ -79,6 +82,9 @@ struct LaneHits {
 
 impl FlatList {
     /// The list of `shapes`, primitive `k` being `shapes[k]`.
+    ///
+    /// # Panics
+    /// If more than [`MAX_PRIMS`] of the shapes are planar (four chunks of [`LANES`]).
     pub fn new(shapes: &[Shape]) -> Self {
         let mut planar = Vec::new();
         let mut spheres = Vec::new();
@@ -258,7 +264,7 @@ fn union(boxes: &[Aabb]) -> Aabb {
 /// box and the short box each get a chunk of their own, which most rays skip.
 fn partition(boxes: &[Aabb]) -> Vec<std::ops::Range<usize>> {
     let n = boxes.len();
-    debug_assert!(n <= WIDTH * LANES, "{n} primitives for a flat list");
+    assert!(n <= WIDTH * LANES, "{n} planar primitives for a flat list");
     // cost[c][i]: the least total area covering the first `i` boxes with `c` runs, and the
     // start of the last run.
     let mut cost = vec![vec![(f32::INFINITY, 0); n + 1]; WIDTH + 1];
