@@ -226,8 +226,13 @@ impl FlatList {
         let enter = self.bounds.enter(ray);
         self.chunks.iter().zip(enter).any(|(c, t)| {
             t < f32::INFINITY && c.test(ray, ray.t_max).t.iter().any(|&t| t < f32::INFINITY)
-        }) || self
-            .spheres
+        }) || self.any_sphere(ray)
+    }
+
+    /// Whether `ray` hits a sphere before `ray.t_max`.
+    #[inline(always)]
+    fn any_sphere(&self, ray: &Ray) -> bool {
+        self.spheres
             .iter()
             .any(|(_, sphere)| sphere.intersect(ray).is_some())
     }

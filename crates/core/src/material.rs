@@ -301,7 +301,8 @@ impl Bsdf {
 
     /// Samples an incident direction `wi` for the outgoing direction `wo` (world space).
     ///
-    /// `u_lobe` chooses between reflection and transmission for glass; `u` drives the
+    /// `u_lobe` chooses between reflection and transmission for glass (the one lobe that
+    /// reads it: [`Bsdf::next_lobe_choice`] must know every lobe that does); `u` drives the
     /// direction. Returns `None` when the BSDF is black for `wo`.
     pub fn sample(&self, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
         let wo_l = self.frame.to_local(wo);

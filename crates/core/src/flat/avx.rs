@@ -120,7 +120,9 @@ fn min_across(x: __m256) -> __m256 {
 
 /// [`ChunkBounds::enter`] as a bit mask (bit `k`: the ray enters chunk `k`'s box), the four
 /// boxes in one 128-bit register per coordinate: `bvh::slab4`'s operations in its order
-/// (`_mm_min_ps(a, b)` is its `a < b ? a : b`, `_mm_max_ps` its `a > b ? a : b`).
+/// (`_mm_min_ps(a, b)` is its `a < b ? a : b`, `_mm_max_ps` its `a > b ? a : b`). Written
+/// out because `slab4` itself compiled to scalar code inside this scan (callgrind, cornell:
+/// 487 instructions a closest-hit ray with it, 359 with this).
 #[inline]
 #[target_feature(enable = "avx")]
 pub(super) fn entered(bounds: &ChunkBounds, ray: &Ray) -> i32 {
@@ -177,9 +179,8 @@ pub(super) fn intersect(list: &FlatList, ray: &Ray) -> Option<(usize, ShapeHit)>
         slot = _mm256_blendv_ps(slot, slots, nearer);
     }
     let nearest = min_across(t);
-    let mut t_max = _mm256_cvtss_f32(nearest);
-    let mut best = None;
-    if t_max < ray.t_max {
+    let found = _mm256_cvtss_f32(nearest);
+    let best = (found < ray.t_max).then(|| {
         // Of the lanes at the minimum, the first slot: the first planar primitive in
         // primitive order, as the scan one chunk at a time finds it.
         let at_min = _mm256_cmp_ps::<_CMP_EQ_OQ>(t, nearest);
@@ -191,16 +192,16 @@ pub(super) fn intersect(list: &FlatList, ray: &Ray) -> Option<(usize, ShapeHit)>
             _mm256_storeu_ps(vs.as_mut_ptr(), v);
         }
         let lane = first % LANES;
-        best = Some((
+        (
             list.chunks[first / LANES].prim[lane] as usize,
             ShapeHit {
-                t: t_max,
+                t: found,
                 uv: Vec2::new(us[lane], vs[lane]),
             },
-        ));
-    } else {
-        t_max = ray.t_max;
-    }
+        )
+    });
+    // `found` is infinite without a planar hit.
+    let t_max = found.min(ray.t_max);
     list.nearest_sphere(ray, t_max, best)
 }
 
@@ -212,8 +213,5 @@ pub(super) fn occluded(list: &FlatList, ray: &Ray) -> bool {
     let entered = entered(&list.bounds, ray);
     list.chunks.iter().enumerate().any(|(k, c)| {
         entered & (1 << k) != 0 && _mm256_movemask_ps(test(c, &lanes, t_max).hit) != 0
-    }) || list
-        .spheres
-        .iter()
-        .any(|(_, sphere)| sphere.intersect(ray).is_some())
+    }) || list.any_sphere(ray)
 }
