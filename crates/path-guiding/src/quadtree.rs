@@ -17,7 +17,7 @@
 
 use russian_roulette::iterative_pt::pt_core::Sampler;
 use russian_roulette::iterative_pt::pt_core::glam::{Vec2, Vec3};
-use std::f32::consts::{FRAC_1_PI, PI};
+use std::f32::consts::{FRAC_1_PI, FRAC_PI_2, PI};
 use std::mem::size_of;
 
 /// One node: four quadrants, each with its recorded sum and its child node (0: a leaf).
@@ -59,14 +59,50 @@ fn corner(i: usize) -> Vec2 {
 #[inline]
 pub fn dir_to_square(w: Vec3) -> Vec2 {
     let cos_theta = w.z.clamp(-1.0, 1.0);
-    let mut phi = w.y.atan2(w.x);
-    if phi < 0.0 {
-        phi += 2.0 * PI;
-    }
     Vec2::new(
         0.5 * (cos_theta + 1.0),
-        (phi * (0.5 * FRAC_1_PI)).clamp(0.0, 1.0),
+        (azimuth(w.y, w.x) * (0.5 * FRAC_1_PI)).clamp(0.0, 1.0),
     )
+}
+
+/// The angle `phi` in `[0, 2 pi]` of the point `(x, y)` from the `+x` axis, counter-clockwise
+/// (`atan2(y, x)`, shifted by `2 pi` where negative; 0 at the origin), within 6e-7 radians:
+/// as close as `atan2f` and the shift were (5.3e-7 at worst for both; `f32`s near `2 pi` are
+/// 4.8e-7 apart).
+///
+/// Every guided vertex maps two or three directions to the square, and the C library's
+/// `atan2f` was a tenth of stage 6's instructions: here `atan` on `[0, 1]` is an odd
+/// polynomial of degree 15 (minimax, at most 1.3e-7 from `atan` in `f32`), and the octant
+/// comes from comparisons and signs.
+#[inline]
+fn azimuth(y: f32, x: f32) -> f32 {
+    const C: [f32; 8] = [
+        0.999_999_34,
+        -0.333_298_6,
+        0.199_465_66,
+        -0.139_086_29,
+        0.096_421_95,
+        -0.055_912_29,
+        0.021_862_93,
+        -0.004_054_559,
+    ];
+    let (ax, ay) = (x.abs(), y.abs());
+    let steep = ay > ax;
+    let (num, den) = if steep { (ax, ay) } else { (ay, ax) };
+    let t = if den > 0.0 { num / den } else { 0.0 };
+    let t2 = t * t;
+    let mut p = C[7];
+    for c in C[..7].iter().rev() {
+        p = p * t2 + c;
+    }
+    let mut a = t * p; // atan(t), in [0, pi / 4]
+    if steep {
+        a = FRAC_PI_2 - a;
+    }
+    if x < 0.0 {
+        a = PI - a;
+    }
+    if y < 0.0 { 2.0 * PI - a } else { a }
 }
 
 /// The direction of a point of the unit square under the equal-area map (the inverse of
@@ -181,19 +217,25 @@ impl QuadTree {
     ///
     /// From the root down, a quadrant is chosen with probability its share (a fresh random
     /// number at every level, so that deep trees keep full precision); in the leaf quadrant
-    /// reached, the point is uniform. The density is the product over the levels of
-    /// `4 share`: each level picks a quarter of the area with probability `share`.
+    /// reached, the point is uniform. The root's choice takes a dimension of the sampler, so
+    /// that it is stratified over the pixel's samples; the deeper levels and the point take
+    /// the numbers of one more dimension, a stream ([`Sampler::next_stream`]), which costs a
+    /// few instructions a number rather than a stratified dimension each (stratifying those
+    /// too made no difference to the error on `cornell`). The density is the product over
+    /// the levels of `4 share`: each level picks a quarter of the area with probability
+    /// `share`.
     pub fn sample(&self, sampler: &mut Sampler) -> Option<(Vec2, f32)> {
         // EXERCISE: quadtree_sample
         if self.shares[0].iter().all(|&share| share <= 0.0) {
             return None; // nothing recorded
         }
+        let mut u = sampler.next_1d();
+        let mut numbers = sampler.next_stream();
         let (mut k, mut origin, mut size, mut pdf) = (0usize, Vec2::ZERO, 1.0f32, 1.0f32);
         loop {
             let p = self.shares[k];
             // The first quadrant whose running share exceeds u; rounding can push u past
             // the last one, which then means the last quadrant of positive share.
-            let u = sampler.next_1d();
             let (mut running, mut i) = (0.0, 0);
             for (quad, &share) in p.iter().enumerate() {
                 if share > 0.0 {
@@ -212,11 +254,12 @@ impl QuadTree {
                 break; // a leaf quadrant
             }
             k = child as usize;
+            u = numbers.next_1d();
         }
         // Rounding of `origin + size u` can reach the cell's far edge, which belongs to the
         // next cell (or, at `u = 1`, to no cell: the pole, where phi is lost).
         let far = origin + Vec2::splat(size);
-        let point = origin + size * sampler.next_2d();
+        let point = origin + size * Vec2::new(numbers.next_1d(), numbers.next_1d());
         Some((
             point.min(Vec2::new(far.x.next_down(), far.y.next_down())),
             pdf,
@@ -390,6 +433,34 @@ mod tests {
                 "{u} -> {w} -> {back}"
             );
         }
+    }
+
+    /// The polynomial azimuth is `atan2` shifted into `[0, 2 pi)`, within 6e-7 radians, on
+    /// every octant, the axes and the origin (compared in f64 over 200 000 directions).
+    #[test]
+    fn the_azimuth_is_atan2() {
+        let mut worst = 0f64;
+        for k in 0..200_000u32 {
+            let phi = f64::from(k) / 200_000.0 * std::f64::consts::TAU;
+            let r = if k % 2 == 0 { 1.0 } else { 1e-3 };
+            let (x, y) = ((r * phi.cos()) as f32, (r * phi.sin()) as f32);
+            let exact = f64::from(y)
+                .atan2(f64::from(x))
+                .rem_euclid(std::f64::consts::TAU);
+            let mut e = (f64::from(azimuth(y, x)) - exact).abs();
+            e = e.min(std::f64::consts::TAU - e); // 2 pi and 0 are the same direction
+            worst = worst.max(e);
+        }
+        assert!(worst < 6e-7, "{worst}");
+        for (y, x, phi) in [
+            (0.0, 1.0, 0.0),
+            (1.0, 0.0, FRAC_PI_2),
+            (0.0, -1.0, PI),
+            (0.0, 0.0, 0.0),
+        ] {
+            assert!((azimuth(y, x) - phi).abs() < 1e-6, "({x}, {y})");
+        }
+        assert!((azimuth(-1.0, 0.0) - 1.5 * PI).abs() < 1e-6);
     }
 
     /// The density integrates to one over the square: exact for a piecewise-constant tree,
