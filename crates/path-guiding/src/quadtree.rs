@@ -40,13 +40,15 @@ impl QuadNode {
 }
 
 /// The quadrant of the unit square holding `p` (which must lie in it), and `p` in that
-/// quadrant's own unit square.
+/// quadrant's own unit square: `2 p` less the quadrant's corner, exact in floating point
+/// (doubling is exact, and `2 x - 1` is for `x` in `[1/2, 1]`), so a walk down the tree
+/// reads the binary digits of `p`'s coordinates.
 #[inline]
 pub fn quadrant(p: Vec2) -> (usize, Vec2) {
     let (right, top) = (p.x >= 0.5, p.y >= 0.5);
     let i = usize::from(right) | usize::from(top) << 1;
     let corner = Vec2::new(f32::from(u8::from(right)), f32::from(u8::from(top)));
-    (i, (2.0 * p - corner).clamp(Vec2::ZERO, Vec2::ONE))
+    (i, 2.0 * p - corner)
 }
 
 /// The lower-left corner of quadrant `i` of the unit square, in units of the quadrant's side.
