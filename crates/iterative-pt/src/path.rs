@@ -162,6 +162,11 @@ impl<T: Termination, D: DirectionSampler, R: Recorder> PathTracer<T, D, R> {
     /// along it. `pixel` is an estimate of the value of the path's pixel from earlier
     /// samples, if there is one, against which roulette may weigh what the path can still
     /// bring ([`Termination::q`]'s `expected`).
+    ///
+    /// Always inlined: each stage calls it from one place, and path guiding's recorder state
+    /// (a fixed array of vertices) is then written where the caller keeps it instead of
+    /// being copied out (stage 6: -1.1% instructions; stage 5 unchanged).
+    #[inline(always)]
     pub fn trace(
         &self,
         camera_ray: &Ray,
