@@ -73,7 +73,7 @@ pub fn dir_to_square(w: Vec3) -> Vec2 {
 /// 4.8e-7 apart).
 ///
 /// Every guided vertex maps two or three directions to the square, and the C library's
-/// `atan2f` was a tenth of stage 6's instructions: here `atan` on `[0, 1]` is an odd
+/// `atan2f` was 5% of stage 6's instructions on `cornell`: here `atan` on `[0, 1]` is an odd
 /// polynomial of degree 15 (minimax, at most 1.3e-7 from `atan` in `f32`), and the octant
 /// comes from comparisons and signs.
 #[inline]
