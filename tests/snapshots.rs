@@ -127,7 +127,7 @@ fn path_guiding_on_cornell_ceiling() {
     for (name, options) in [
         (
             "paper",
-            "--iterations last --rr throughput --rr-min-depth 1",
+            "--bsdf-fraction 0.5 --iterations last --rr throughput --rr-min-depth 1",
         ),
         (
             "learned",

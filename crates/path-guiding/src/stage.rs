@@ -60,15 +60,17 @@ pub const RHO: f32 = 0.01;
 /// The D-trees' depth cap of the paper.
 pub const DTREE_MAX_DEPTH: u32 = 20;
 
-/// `--bsdf-fraction`: the probability `alpha` of sampling the BSDF instead of the guide.
+/// `--bsdf-fraction`: the probability `alpha` of sampling the BSDF instead of the guide. The
+/// default is 0.75, not the paper's 0.5: with next-event estimation (which the paper ran
+/// without) it had lower relMSE at equal time on all three guiding scenes (lecture 6).
 pub const BSDF_FRACTION: Param = Param {
     name: "bsdf-fraction",
     kind: Kind::Text {
         syntax: "ALPHA|learn",
         check: |text| parse_fraction(text).map(|_| ()),
     },
-    default: "0.5",
-    help: "probability alpha of sampling the BSDF rather than the guide (0 < alpha <= 1; 1 is no guiding), or learn: each spatial leaf learns its own",
+    default: "0.75",
+    help: "probability alpha of sampling the BSDF rather than the guide (0 < alpha <= 1; 1 is no guiding; the paper's 0.5 ran without light sampling), or learn: each spatial leaf learns its own",
 };
 
 /// `--spatial-filter`: where a record goes.

@@ -45,7 +45,7 @@ pub const VARIANTS: [(&str, &str); 3] = [
     ),
     (
         "path-guiding",
-        "practical path guiding (alpha = 0.5, no filter; roulette by the learned radiance)",
+        "practical path guiding (alpha = 0.75, no filter; roulette by the learned radiance)",
     ),
     (
         "path-guiding --bsdf-fraction learn --spatial-filter stochastic",
