@@ -47,8 +47,16 @@ impl QuadNode {
 pub fn quadrant(p: Vec2) -> (usize, Vec2) {
     let (right, top) = (p.x >= 0.5, p.y >= 0.5);
     let i = usize::from(right) | usize::from(top) << 1;
-    let corner = Vec2::new(f32::from(u8::from(right)), f32::from(u8::from(top)));
-    (i, 2.0 * p - corner)
+    (i, 2.0 * p - Vec2::new(digit(right), digit(top)))
+}
+
+/// `b` as the binary digit 0.0 or 1.0, made from its bit pattern (`1.0`'s bits times `b`):
+/// the compiler turns `f32::from(u8::from(b))` into a branch, a coin toss for the branch
+/// predictor at every level of a walk down a tree (measured on `cornell`: the walks' digits
+/// were two fifths of stage 6's mispredicted branches).
+#[inline]
+pub fn digit(b: bool) -> f32 {
+    f32::from_bits(u32::from(b) * 1.0f32.to_bits())
 }
 
 /// The lower-left corner of quadrant `i` of the unit square, in units of the quadrant's side.

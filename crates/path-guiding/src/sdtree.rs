@@ -27,7 +27,7 @@
 //! building trees would not fit, `rho` is doubled until they do.
 
 use crate::learn::FractionLearner;
-use crate::quadtree::{QuadTree, dir_to_square};
+use crate::quadtree::{QuadTree, digit, dir_to_square};
 use russian_roulette::iterative_pt::pt_core::aabb::Aabb;
 use russian_roulette::iterative_pt::pt_core::glam::Vec3;
 use std::mem::size_of;
@@ -234,13 +234,15 @@ impl SdTree {
     #[inline]
     pub fn leaf_at(&self, p: Vec3, class: usize) -> usize {
         assert!(class < self.roots, "class {class} of {}", self.roots);
-        let mut q = ((p - self.min) / self.size).clamp(Vec3::ZERO, Vec3::ONE);
+        let mut q = ((p - self.min) / self.size)
+            .clamp(Vec3::ZERO, Vec3::ONE)
+            .to_array();
         let mut node = self.nodes[class];
         while node.child != 0 {
             let a = usize::from(node.axis);
             let x = 2.0 * q[a];
             let right = x >= 1.0;
-            q[a] = if right { x - 1.0 } else { x };
+            q[a] = x - digit(right);
             node = self.nodes[node.child as usize + usize::from(right)];
         }
         node.leaf as usize
