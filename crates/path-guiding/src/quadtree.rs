@@ -47,7 +47,7 @@ impl QuadNode {
 pub fn quadrant(p: Vec2) -> (usize, Vec2) {
     let (right, top) = (p.x >= 0.5, p.y >= 0.5);
     let i = usize::from(right) | usize::from(top) << 1;
-    (i, 2.0 * p - Vec2::new(digit(right), digit(top)))
+    (i, 2.0 * p - corner(i))
 }
 
 /// `b` as the binary digit 0.0 or 1.0, made from its bit pattern (`1.0`'s bits times `b`):
@@ -59,10 +59,11 @@ pub fn digit(b: bool) -> f32 {
     f32::from_bits(u32::from(b) * 1.0f32.to_bits())
 }
 
-/// The lower-left corner of quadrant `i` of the unit square, in units of the quadrant's side.
+/// The lower-left corner of quadrant `i` of the unit square, in units of the quadrant's side:
+/// its binary digits ([`digit`]).
 #[inline]
 fn corner(i: usize) -> Vec2 {
-    Vec2::new((i & 1) as f32, (i >> 1) as f32)
+    Vec2::new(digit(i & 1 != 0), digit(i & 2 != 0))
 }
 
 /// The point of the unit square that the equal-area map gives direction `w` (unit length).
