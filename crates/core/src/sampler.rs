@@ -465,27 +465,6 @@ impl Sampler {
         }
     }
 
-    /// Opens the next dimension as a stream of independent uniform numbers in `[0, 1)`, as
-    /// many as the caller needs (a walk down a tree that draws a number at every level), at
-    /// the cost of one dimension: the dimensions after it get the same numbers as after
-    /// [`Sampler::skip_2d`]. The numbers are not stratified across the pixel's samples: they
-    /// are SplitMix64's, seeded by a hash of (seed, pixel, sample, dimension) for the Sobol
-    /// kind and by the PCG stream's next two numbers for the others.
-    #[inline]
-    pub fn next_stream(&mut self) -> Uniforms {
-        let state = match self.generator {
-            Generator::Independent => self.rng.next_u64(),
-            Generator::Stratified { .. } => {
-                self.dimension += 1;
-                self.rng.next_u64()
-            }
-            Generator::Sobol => {
-                mix64(self.dimension_hash() ^ u64::from(self.sample).wrapping_mul(SAMPLE_MIX))
-            }
-        };
-        Uniforms { state }
-    }
-
     /// Opens the next dimension as [`Sampler::next_1d`] does, without computing its number,
     /// for a caller that would ignore it (a choice with one option): the dimensions after it
     /// get the same numbers as if it had been drawn.
@@ -521,24 +500,9 @@ impl Sampler {
 /// Odd constant that spreads a sample index over 64 bits before it is mixed into a seed.
 const SAMPLE_MIX: u64 = 0x8cb9_2ba7_2f3d_8dd7;
 
-/// Independent uniform numbers in `[0, 1)` from one dimension of a [`Sampler`]
-/// ([`Sampler::next_stream`]): SplitMix64, a Weyl sequence through the [`mix64`] finaliser.
-#[derive(Clone, Copy, Debug)]
-pub struct Uniforms {
-    state: u64,
-}
-
-impl Uniforms {
-    /// The next number of the stream.
-    #[inline]
-    pub fn next_1d(&mut self) -> f32 {
-        self.state = self.state.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        unit((mix64(self.state) >> 32) as u32)
-    }
-}
-
-/// The largest `f32` below 1, where rounding of `(k + u) / n` could otherwise land on 1.
-const ONE_BELOW: f32 = 1.0 - f32::EPSILON / 2.0;
+/// The largest `f32` below 1, where rounding of `(k + u) / n` (or of any rescaling of a
+/// uniform number to `[0, 1)`) could otherwise land on 1.
+pub const ONE_BELOW: f32 = 1.0 - f32::EPSILON / 2.0;
 
 #[cfg(test)]
 mod tests {
@@ -674,38 +638,6 @@ mod tests {
                 assert_eq!(drawn.next_1d(), skipped.next_1d(), "{kind}");
                 assert_eq!(drawn.next_2d(), skipped.next_2d(), "{kind}");
             }
-        }
-    }
-
-    /// A stream is reproducible, differs between samples, has uniform numbers, and opens one
-    /// dimension as `skip_2d` does, for every kind. The mean of 10^5 uniforms has standard
-    /// error 9.1e-4; 5 standard errors (two-sided p ~ 6e-7) bound it.
-    #[test]
-    fn a_stream_is_one_dimension_of_independent_numbers() {
-        for kind in SamplerKind::ALL {
-            let set = PixelSamples::new(kind, 16);
-            let draw = |sample| {
-                let mut s = set.sampler(2, 7, sample);
-                s.next_2d();
-                let mut u = s.next_stream();
-                let numbers: Vec<f32> = (0..8).map(|_| u.next_1d()).collect();
-                (numbers, s.next_1d(), s.next_2d())
-            };
-            let (a, b, c) = (draw(3), draw(3), draw(4));
-            assert_eq!(a, b, "{kind}");
-            assert_ne!(a.0, c.0, "{kind}");
-            let mut skipped = set.sampler(2, 7, 3);
-            skipped.next_2d();
-            skipped.skip_2d();
-            assert_eq!((skipped.next_1d(), skipped.next_2d()), (a.1, a.2), "{kind}");
-
-            let mut u = set.sampler(5, 1, 0).next_stream();
-            let n = 100_000;
-            let mean = (0..n).map(|_| f64::from(u.next_1d())).sum::<f64>() / f64::from(n);
-            assert!(
-                (mean - 0.5).abs() < 5.0 * (1.0 / (12.0 * f64::from(n))).sqrt(),
-                "{kind}"
-            );
         }
     }
 

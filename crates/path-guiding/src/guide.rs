@@ -8,6 +8,7 @@ use russian_roulette::iterative_pt::mc_estimator::ShadingPoint;
 use russian_roulette::iterative_pt::policy::{DirectionSampler, Recorder};
 use russian_roulette::iterative_pt::pt_core::glam::Vec3;
 use russian_roulette::iterative_pt::pt_core::material::BsdfSample;
+use russian_roulette::iterative_pt::pt_core::sampler::ONE_BELOW;
 use russian_roulette::iterative_pt::pt_core::{Rgb, Sampler};
 
 /// How the BSDF-sampling fraction `alpha` is chosen.
@@ -36,7 +37,12 @@ impl Fraction {
 /// wi ~ q(wi) = alpha p_bsdf(wi) + (1 - alpha) p_guide(wi),    weight = fr(wo, wi) |cos(theta_i)| / q(wi)
 /// ```
 ///
-/// choosing BSDF sampling with probability `alpha`. At delta BSDFs (mirror, glass), and
+/// choosing BSDF sampling with probability `alpha`: by the first coordinate of the point
+/// that then drives the chosen technique (`u.x < alpha`, stretched back to `[0, 1)`), so
+/// that each technique's directions keep the pixel's stratification (a separate random
+/// choice hands each a random subset of the points: relMSE 1.24 times as high on `cornell`
+/// at 256 spp, lecture 6 section 5). Every vertex opens the same dimensions whichever
+/// technique it takes. At delta BSDFs (mirror, glass), and
 /// where the leaf has learned nothing yet, it samples the BSDF alone. `pdf` is `q`, so the
 /// light sample's MIS weight is taken against the mixture.
 #[derive(Clone, Copy, Debug)]
@@ -94,14 +100,15 @@ impl DirectionSampler for Guide<'_> {
         local: Self::Local,
         sampler: &mut Sampler,
     ) -> Option<BsdfSample> {
+        let u_lobe = sp.bsdf.next_lobe_choice(sampler);
+        let mut u = sampler.next_2d();
         let Some((leaf, alpha)) = local else {
-            let u_lobe = sp.bsdf.next_lobe_choice(sampler);
-            return sp.bsdf.sample(sp.wo, u_lobe, sampler.next_2d());
+            return sp.bsdf.sample(sp.wo, u_lobe, u);
         };
-        if sampler.next_1d() < alpha {
+        if u.x < alpha {
             // BSDF sampling: reweight its sample by the mixture density.
-            let u_lobe = sp.bsdf.next_lobe_choice(sampler);
-            let s = sp.bsdf.sample(sp.wo, u_lobe, sampler.next_2d())?;
+            u.x = (u.x / alpha).min(ONE_BELOW);
+            let s = sp.bsdf.sample(sp.wo, u_lobe, u)?;
             let pdf = alpha * s.pdf + (1.0 - alpha) * self.guide_pdf(leaf, s.wi);
             return Some(BsdfSample {
                 weight: s.weight * (s.pdf / pdf),
@@ -110,7 +117,8 @@ impl DirectionSampler for Guide<'_> {
             });
         }
         // Guiding: a direction from the learned distribution, the BSDF evaluated there.
-        let (p, pdf_square) = self.tree.leaves()[leaf].sampling.sample(sampler)?;
+        u.x = ((u.x - alpha) / (1.0 - alpha)).min(ONE_BELOW);
+        let (p, pdf_square) = self.tree.leaves()[leaf].sampling.sample(u)?;
         let wi = square_to_dir(p);
         let p_guide = pdf_square / SQUARE_TO_SPHERE;
         let pdf = alpha * sp.bsdf.pdf(sp.wo, wi) + (1.0 - alpha) * p_guide;

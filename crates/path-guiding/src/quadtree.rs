@@ -15,7 +15,6 @@
 //! Sampling and the density read each node's *shares*, its sums over its total (the
 //! probability of each quadrant), computed once when the tree is made.
 
-use russian_roulette::iterative_pt::pt_core::Sampler;
 use russian_roulette::iterative_pt::pt_core::glam::{Vec2, Vec3};
 use std::f32::consts::{FRAC_1_PI, FRAC_PI_2, PI};
 use std::mem::size_of;
@@ -223,40 +222,51 @@ impl QuadTree {
     }
 
     // ANCHOR: quadtree_sample
-    /// Draws a point of the unit square with the tree's density, returning it with its
-    /// density on the square, or `None` if nothing was recorded.
+    /// Warps the point `u` of the unit square (uniform) to a point with the tree's density,
+    /// returning it with its density on the square, or `None` if nothing was recorded.
     ///
-    /// From the root down, a quadrant is chosen with probability its share (a fresh random
-    /// number at every level, so that deep trees keep full precision); in the leaf quadrant
-    /// reached, the point is uniform. The root's choice takes a dimension of the sampler, so
-    /// that it is stratified over the pixel's samples; the deeper levels and the point take
-    /// the numbers of one more dimension, a stream ([`Sampler::next_stream`]), which costs a
-    /// few instructions a number rather than a stratified dimension each (stratifying those
-    /// too made no difference to the error on `cornell`). The density is the product over
-    /// the levels of `4 share`: each level picks a quarter of the area with probability
-    /// `share`.
-    pub fn sample(&self, sampler: &mut Sampler) -> Option<(Vec2, f32)> {
+    /// From the root down, `u.x` chooses the column (left or right half) with probability
+    /// its share and `u.y` the quadrant within it with probability its share of the column;
+    /// in the leaf cell reached, the point is where `u` lies in the part of the square that
+    /// chose it. Each level narrows the interval `[a, a + w)` of each axis in which `u` was
+    /// found (like arithmetic coding: no division until the leaf), so the warp is monotone
+    /// in each coordinate, as the BSDF's warps are: points that are well spread over the
+    /// square (a pixel's stratified samples) stay well spread over the density. A cell of
+    /// probability `P_x P_y` uses up `log2(1 / P_x)` and `log2(1 / P_y)` of the 24 bits each
+    /// coordinate has, what is left places the point in the cell. The density is the
+    /// product over the levels of `4 share`: each level picks a quarter of the area with
+    /// probability `share`.
+    pub fn sample(&self, u: Vec2) -> Option<(Vec2, f32)> {
         // EXERCISE: quadtree_sample
         if self.shares[0].iter().all(|&share| share <= 0.0) {
             return None; // nothing recorded
         }
-        let mut u = sampler.next_1d();
-        let mut numbers = sampler.next_stream();
+        let (mut a, mut w) = (Vec2::ZERO, Vec2::ONE);
         let (mut k, mut origin, mut size, mut pdf) = (0usize, Vec2::ZERO, 1.0f32, 1.0f32);
         loop {
             let p = self.shares[k];
-            // The first quadrant whose running share exceeds u; rounding can push u past
-            // the last one, which then means the last quadrant of positive share.
-            let (mut running, mut i) = (0.0, 0);
-            for (quad, &share) in p.iter().enumerate() {
-                if share > 0.0 {
-                    i = quad;
-                    running += share;
-                    if u < running {
-                        break;
-                    }
-                }
-            }
+            // The column: left holds quadrants 0 and 2, right 1 and 3. A column of no
+            // share is never chosen, whatever rounding does at the boundary.
+            let left = p[0] + p[2];
+            let split_x = a.x + w.x * left;
+            let right = left <= 0.0 || (u.x >= split_x && p[1] + p[3] > 0.0);
+            let column = if right { p[1] + p[3] } else { left };
+            (a.x, w.x) = if right {
+                (split_x, w.x - w.x * left)
+            } else {
+                (a.x, w.x * left)
+            };
+            // The quadrant in the column: bottom (0 or 1) or top (2 or 3).
+            let c = usize::from(right);
+            let bottom = p[c] / column;
+            let split_y = a.y + w.y * bottom;
+            let top = p[c] <= 0.0 || (u.y >= split_y && p[c + 2] > 0.0);
+            (a.y, w.y) = if top {
+                (split_y, w.y - w.y * bottom)
+            } else {
+                (a.y, w.y * bottom)
+            };
+            let i = c | usize::from(top) << 1;
             pdf *= 4.0 * p[i];
             size *= 0.5;
             origin += size * corner(i);
@@ -265,12 +275,13 @@ impl QuadTree {
                 break; // a leaf quadrant
             }
             k = child as usize;
-            u = numbers.next_1d();
         }
-        // Rounding of `origin + size u` can reach the cell's far edge, which belongs to the
-        // next cell (or, at `u = 1`, to no cell: the pole, where phi is lost).
+        // Where u lies in its interval, in [0, 1) but for rounding; rounding of `origin +
+        // size t` can also reach the cell's far edge, which belongs to the next cell (or, at
+        // 1, to no cell: the pole, where phi is lost).
+        let t = ((u - a) / w.max(Vec2::splat(f32::MIN_POSITIVE))).clamp(Vec2::ZERO, Vec2::ONE);
         let far = origin + Vec2::splat(size);
-        let point = origin + size * Vec2::new(numbers.next_1d(), numbers.next_1d());
+        let point = origin + size * t;
         Some((
             point.min(Vec2::new(far.x.next_down(), far.y.next_down())),
             pdf,
@@ -413,6 +424,7 @@ impl QuadTree {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use russian_roulette::iterative_pt::pt_core::sampler::ONE_BELOW;
 
     /// A tree with a bright quadrant refined twice and an empty one: a hand-made density.
     pub(crate) fn skewed() -> QuadTree {
@@ -490,6 +502,48 @@ mod tests {
             assert!((t.pdf(centre) - d).abs() <= 1e-5 * d.max(1.0), "{centre}");
         }
         assert_eq!(t.depth(), 3);
+    }
+
+    /// The warp keeps a stratified set of points stratified: an `n x n` grid of points (cell
+    /// centres, and the square's edges `0` and the largest float below 1) lands in every
+    /// leaf cell in proportion to the cell's probability, up to the points on the edges of
+    /// the cell's rectangle of the square (at most `2 (n + 1)` of them; a walk drawing
+    /// independent numbers would miss by about `sqrt(P n^2)`); every point lands where the
+    /// density is positive and reports the density there.
+    #[test]
+    fn the_warp_keeps_stratified_points_stratified() {
+        use std::collections::HashMap;
+        let t = skewed();
+        let n = 400usize;
+        let mut counts: HashMap<(u32, usize), usize> = HashMap::new();
+        let coordinate = |k: usize| (k as f32 + 0.5) / n as f32;
+        for ix in 0..n {
+            for iy in 0..n {
+                let (p, pdf) = t.sample(Vec2::new(coordinate(ix), coordinate(iy))).unwrap();
+                assert!(pdf > 0.0 && (t.pdf(p) - pdf).abs() <= 1e-5 * pdf, "{p}");
+                *counts.entry(t.cell(p)).or_default() += 1;
+            }
+        }
+        let total = t.total();
+        for (k, node) in t.nodes().iter().enumerate() {
+            for i in (0..4).filter(|&i| node.children[i] == 0) {
+                let expected = f64::from(node.sums[i] / total) * (n * n) as f64;
+                let got = counts.get(&(k as u32, i)).copied().unwrap_or(0) as f64;
+                assert!(
+                    (got - expected).abs() <= 2.0 * (n + 1) as f64,
+                    "cell {i} of node {k}: {got} points, {expected} expected"
+                );
+            }
+        }
+        for u in [0.0, ONE_BELOW] {
+            for v in [0.0, ONE_BELOW] {
+                let (p, pdf) = t.sample(Vec2::new(u, v)).unwrap();
+                assert!(
+                    p.cmplt(Vec2::ONE).all() && pdf > 0.0 && t.pdf(p) == pdf,
+                    "{p}"
+                );
+            }
+        }
     }
 
     /// Refinement subdivides quadrants above rho (a leaf several levels at once), merges those

@@ -109,7 +109,7 @@ fn quadtree_sampling_passes_chi_square() {
         &world_chart(),
         Setup::new((RES, RES), N, 61),
         |s| {
-            q.sample(s).map(|(p, pdf)| {
+            q.sample(s.next_2d()).map(|(p, pdf)| {
                 Drawn::with_pdf(
                     square_to_dir(p),
                     pdf / path_guiding::quadtree::SQUARE_TO_SPHERE,
