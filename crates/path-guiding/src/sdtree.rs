@@ -27,16 +27,56 @@
 //! building trees would not fit, `rho` is doubled until they do.
 
 use crate::learn::FractionLearner;
-use crate::quadtree::{QuadTree, digit, dir_to_square};
+use crate::quadtree::{QuadTree, dir_to_square};
 use russian_roulette::iterative_pt::pt_core::aabb::Aabb;
 use russian_roulette::iterative_pt::pt_core::glam::Vec3;
 use std::mem::size_of;
 
+/// The binary digits of a point of the unit cube in the order a walk down the S-tree reads
+/// them: at depth `d`, the digit of coordinate `d % 3` at place `d / 3`, which says on which
+/// side of its node's split the point lies. The first 21 digits of each coordinate are read
+/// from its bit pattern at once, so the walk only follows its nodes: they are exactly the
+/// digits that doubling the coordinates level by level gives (`q = 1` has all its digits 1,
+/// as a point on the far faces belongs to the far leaves), and after 63 levels
+/// ([`MAX_SPATIAL_DEPTH`]) they are 0.
+#[derive(Clone, Copy, Debug)]
+pub struct SpatialDigits {
+    /// The digits of the coordinate read next, then of the two after it, each from bit 63
+    /// down.
+    next: [u64; 3],
+}
+
+impl SpatialDigits {
+    /// The digits of `q`, clamped into the unit cube.
+    #[inline]
+    pub fn new(q: Vec3) -> Self {
+        const SCALE: f32 = (1u32 << 21) as f32;
+        let q = q.clamp(Vec3::ZERO, Vec3::ONE) * SCALE;
+        let digits = |x: f32| u64::from((x as u32).min((1 << 21) - 1)) << 43;
+        SpatialDigits {
+            next: [digits(q.x), digits(q.y), digits(q.z)],
+        }
+    }
+
+    /// The next digit, 0 or 1.
+    #[inline]
+    pub fn next_digit(&mut self) -> usize {
+        let [x, y, z] = self.next;
+        self.next = [y, z, x << 1];
+        (x >> 63) as usize
+    }
+}
+
+/// The deepest a node of the S-tree can be (a root has depth 0): a leaf there, 2^-21 of the
+/// cube along each axis, is not split again, so that [`SdTree::leaf_at`] finds every leaf
+/// from the first 63 of a point's [`SpatialDigits`].
+pub const MAX_SPATIAL_DEPTH: u8 = 63;
+
 /// One node of the S-tree.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct SpatialNode {
-    /// The axis its box is split along (0, 1, 2 for x, y, z), if it is split.
-    pub axis: u8,
+    /// Its depth below its root: it is split along axis `depth % 3` (x, y, z), if it is split.
+    pub depth: u8,
     /// The index of its first child (the second follows), 0 for a leaf.
     pub child: u32,
     /// For a leaf, its index in [`SdTree::leaves`].
@@ -234,16 +274,10 @@ impl SdTree {
     #[inline]
     pub fn leaf_at(&self, p: Vec3, class: usize) -> usize {
         assert!(class < self.roots, "class {class} of {}", self.roots);
-        let mut q = ((p - self.min) / self.size)
-            .clamp(Vec3::ZERO, Vec3::ONE)
-            .to_array();
+        let mut digits = SpatialDigits::new((p - self.min) / self.size);
         let mut node = self.nodes[class];
         while node.child != 0 {
-            let a = usize::from(node.axis);
-            let x = 2.0 * q[a];
-            let right = x >= 1.0;
-            q[a] = x - digit(right);
-            node = self.nodes[node.child as usize + usize::from(right)];
+            node = self.nodes[node.child as usize + digits.next_digit()];
         }
         node.leaf as usize
     }
@@ -324,7 +358,10 @@ impl SdTree {
             if node.child == 0 {
                 let leaf = &self.leaves[node.leaf as usize];
                 let copy = 3 * leaf.bytes() + 2 * size_of::<SpatialNode>();
-                if leaf.records > threshold && used + copy <= memory {
+                if leaf.records > threshold
+                    && node.depth < MAX_SPATIAL_DEPTH
+                    && used + copy <= memory
+                {
                     used += copy;
                     self.split_leaf(n);
                 }
@@ -339,8 +376,8 @@ impl SdTree {
     /// Splits leaf node `n` at the midpoint of its axis: the children inherit its sampling
     /// tree, its learned fraction and half its records.
     fn split_leaf(&mut self, n: usize) {
-        let SpatialNode { axis, leaf, .. } = self.nodes[n];
-        let a = usize::from(axis);
+        let SpatialNode { depth, leaf, .. } = self.nodes[n];
+        let a = usize::from(depth % 3);
         let parent = &mut self.leaves[leaf as usize];
         parent.extent[a] *= 0.5;
         parent.records *= 0.5;
@@ -348,15 +385,14 @@ impl SdTree {
         second.min[a] += second.extent[a];
         self.leaves.push(second);
         let child = self.nodes.len() as u32;
-        let next = (axis + 1) % 3;
         self.nodes[n].child = child;
         self.nodes.push(SpatialNode {
-            axis: next,
+            depth: depth + 1,
             child: 0,
             leaf,
         });
         self.nodes.push(SpatialNode {
-            axis: next,
+            depth: depth + 1,
             child: 0,
             leaf: self.leaves.len() as u32 - 1,
         });
@@ -406,6 +442,42 @@ impl SdTree {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The digits are the ones doubling each coordinate level by level gives (how the walk
+    /// read them before), for points all over the cube, on its faces, just inside them
+    /// and outside (clamped), down to depth 63.
+    #[test]
+    fn spatial_digits_are_the_doubling_digits() {
+        let mut points = vec![
+            Vec3::ZERO,
+            Vec3::ONE,
+            Vec3::splat(0.5),
+            Vec3::new(1.0f32.next_down(), 0.5f32.next_down(), f32::MIN_POSITIVE),
+            Vec3::new(-3.0, 7.0, 0.25),
+        ];
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        for _ in 0..10_000 {
+            let mut next = || {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                (state >> 40) as f32 / (1u64 << 24) as f32
+            };
+            points.push(Vec3::new(next(), next(), next()));
+        }
+        for p in points {
+            let mut digits = SpatialDigits::new(p);
+            let mut q = p.clamp(Vec3::ZERO, Vec3::ONE).to_array();
+            for d in 0..63 {
+                let a = d % 3;
+                let x = 2.0 * q[a];
+                let right = x >= 1.0;
+                q[a] = x - if right { 1.0 } else { 0.0 };
+                assert_eq!(digits.next_digit() == 1, right, "{p} at depth {d}");
+            }
+            assert_eq!(digits.next_digit(), 0, "{p}: no digits after depth 63");
+        }
+    }
     use russian_roulette::iterative_pt::pt_core::glam::Vec2;
 
     fn unit() -> SdTree {
