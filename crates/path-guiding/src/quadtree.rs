@@ -229,7 +229,7 @@ impl QuadTree {
     /// its share and `u.y` the quadrant within it with probability its share of the column;
     /// in the leaf cell reached, the point is where `u` lies in the part of the square that
     /// chose it. Each level narrows the interval `[a, a + w)` of each axis in which `u` was
-    /// found (like arithmetic coding: no division until the leaf), so the warp is monotone
+    /// found (like arithmetic coding: `u` itself is never rescaled), so the warp is monotone
     /// in each coordinate, as the BSDF's warps are: points that are well spread over the
     /// square (a pixel's stratified samples) stay well spread over the density. A cell of
     /// probability `P_x P_y` uses up `log2(1 / P_x)` and `log2(1 / P_y)` of the 24 bits each
