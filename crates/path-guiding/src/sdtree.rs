@@ -2,7 +2,7 @@
 //! quadtrees (D-trees), after Müller, Gross and Novák 2017.
 //!
 //! The S-tree covers the scene's bounding cube; a node splits its box at the midpoint of one
-//! axis, the axes cycling x, y, z down the tree. Every leaf holds two D-trees: the *sampling*
+//! axis, the axes cycling x, y, z down the tree, to depth [`MAX_SPATIAL_DEPTH`] at most. Every leaf holds two D-trees: the *sampling*
 //! tree, learned in the previous iteration and read (never written) while paths sample from
 //! it, and the *building* tree, whose topology is fixed at the start of an iteration and whose
 //! cells collect this iteration's records. Records come back from the render threads in
