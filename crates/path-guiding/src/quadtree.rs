@@ -238,7 +238,7 @@ impl QuadTree {
     /// probability `share`.
     pub fn sample(&self, u: Vec2) -> Option<(Vec2, f32)> {
         // EXERCISE: quadtree_sample
-        if !self.can_sample() {
+        if self.shares[0].iter().all(|&share| share <= 0.0) {
             return None; // nothing recorded
         }
         let (mut a, mut w) = (Vec2::ZERO, Vec2::ONE);
